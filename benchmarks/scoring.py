@@ -1,0 +1,62 @@
+"""The evaluation protocol of the spec: each task's score for one greedy evaluation episode.
+
+- Tracking tasks: mean reward per step (0 is perfect; a random policy scores about -5.2).
+- Cart pole: steps balanced, of 1000; an episode is solved when it balances all 1000.
+"""
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import sb3_contcontrol  # noqa: F401  (registers the environments)
+from sb3_contcontrol.envs import GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
+
+TRACKING_TASKS = ("ThesisTracking-v0", "ThesisTrackingObstacle-v0")
+CART_POLE_TASKS = ("ThesisCartPole-v0",)
+THESIS_TASKS = TRACKING_TASKS + CART_POLE_TASKS
+
+
+def episode_score(env_id: str, rewards: list[float], infos: list[dict[str, Any]]) -> float:
+    """The task's score of one finished episode."""
+    if env_id in CART_POLE_TASKS:
+        return float(infos[-1]["balanced_steps"])
+    if env_id in TRACKING_TASKS:
+        return float(np.mean(rewards))
+    return float(np.sum(rewards))
+
+
+def evaluate(policy: Any, env_id: str, n_episodes: int = 10, seed: int = 10_000) -> np.ndarray:
+    """Score ``policy`` (anything with SB3's ``predict``) greedily on ``n_episodes`` seeded episodes.
+
+    Evaluation seeds are ``seed, seed + 1, ...``: separate from the training seeds.
+    """
+    env = gym.make(env_id)
+    scores = []
+    for episode in range(n_episodes):
+        observation, _ = env.reset(seed=seed + episode)
+        rewards, infos, done = [], [], False
+        while not done:
+            action, _ = policy.predict(observation, deterministic=True)
+            observation, reward, terminated, truncated, info = env.step(action)
+            rewards.append(float(reward))
+            infos.append(info)
+            done = terminated or truncated
+        scores.append(episode_score(env_id, rewards, infos))
+    env.close()
+    return np.array(scores)
+
+
+def reference_policies(env_id: str) -> dict[str, Any]:
+    """The reference controllers the spec reports beside learned scores, by name."""
+    env = gym.make(env_id)
+    policies: dict[str, Any] = {"random": RandomPolicy(env.action_space, seed=0)}
+    if env_id in TRACKING_TASKS:
+        policies["greedy pursuit"] = GreedyPursuitPolicy(env)
+    elif env_id in CART_POLE_TASKS:
+        policies["linear (LQR)"] = LinearCartPolePolicy(env)
+    return policies
+
+
+def score_unit(env_id: str) -> str:
+    return "steps balanced (of 1000)" if env_id in CART_POLE_TASKS else "mean reward per step"

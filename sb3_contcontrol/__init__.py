@@ -1,0 +1,8 @@
+"""sb3-contcontrol: van Hasselt's continuous-action methods as Stable-Baselines3 algorithms.
+
+Importing the package registers the thesis's environments with Gymnasium.
+"""
+
+from sb3_contcontrol import envs  # noqa: F401  (registers the environments)
+
+__version__ = "0.1.0"

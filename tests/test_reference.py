@@ -1,0 +1,72 @@
+"""The reference controllers reported beside learned scores."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from sb3_contcontrol.envs import GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.evaluation import evaluate_policy
+
+import sb3_contcontrol  # noqa: F401
+
+
+def mean_reward_per_step(env_id, make_policy, seeds):
+    env = gym.make(env_id)
+    policy = make_policy(env)
+    scores = []
+    for seed in seeds:
+        observation, _ = env.reset(seed=seed)
+        rewards, done = [], False
+        while not done:
+            observation, reward, terminated, truncated, _ = env.step(policy.predict(observation)[0])
+            rewards.append(reward)
+            done = terminated or truncated
+        scores.append(np.mean(rewards))
+    return float(np.mean(scores))
+
+
+@pytest.mark.parametrize("env_id", ["ThesisTracking-v0", "ThesisTrackingObstacle-v0"])
+def test_greedy_pursuit_far_better_than_random(env_id):
+    seeds = range(5)
+    random_score = mean_reward_per_step(env_id, lambda env: RandomPolicy(env.action_space, seed=0), seeds)
+    greedy_score = mean_reward_per_step(env_id, GreedyPursuitPolicy, seeds)
+    assert random_score < -4.0
+    assert greedy_score > random_score / 2
+    if env_id == "ThesisTracking-v0":
+        assert greedy_score > -0.5
+
+
+def test_greedy_pursuit_lands_on_a_close_target():
+    env = gym.make("ThesisTracking-v0")
+    env.reset(seed=0)
+    base = env.unwrapped
+    base.agent = base.target + np.array([0.05, -0.05])
+    action, _ = GreedyPursuitPolicy(env).predict(base._observation())
+    env.step(action)
+    assert np.linalg.norm(base.agent - base.target) < 1e-5
+
+
+def test_linear_controller_balances_twenty_starts():
+    env = gym.make("ThesisCartPole-v0")
+    policy = LinearCartPolePolicy(env)
+    for seed in range(20):
+        observation, _ = env.reset(seed=seed)
+        done = False
+        while not done:
+            observation, _, terminated, truncated, info = env.step(policy.predict(observation)[0])
+            done = terminated or truncated
+        assert not terminated and info["balanced_steps"] == 1000
+
+
+def test_reference_policies_work_with_evaluate_policy_on_vec_envs():
+    vec_env = make_vec_env("ThesisCartPole-v0", n_envs=2, seed=0)
+    policy = LinearCartPolePolicy(vec_env.envs[0])
+    mean, _ = evaluate_policy(policy, vec_env, n_eval_episodes=2)
+    assert mean == 0.0  # failure reward: never failed
+
+
+def test_controllers_reject_the_wrong_env():
+    with pytest.raises(TypeError, match="ThesisCartPoleEnv"):
+        LinearCartPolePolicy(gym.make("ThesisTracking-v0"))
+    with pytest.raises(TypeError, match="ThesisTrackingEnv"):
+        GreedyPursuitPolicy(gym.make("ThesisCartPole-v0"))
