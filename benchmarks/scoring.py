@@ -8,9 +8,9 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from sb3_contcontrol.envs import GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
 
 import sb3_contcontrol  # noqa: F401  (registers the environments)
-from sb3_contcontrol.envs import GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
 
 TRACKING_TASKS = ("ThesisTracking-v0", "ThesisTrackingObstacle-v0")
 CART_POLE_TASKS = ("ThesisCartPole-v0",)

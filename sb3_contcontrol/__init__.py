@@ -4,5 +4,10 @@ Importing the package registers the thesis's environments with Gymnasium.
 """
 
 from sb3_contcontrol import envs  # noqa: F401  (registers the environments)
+from sb3_contcontrol.adhdp import ADHDP
+from sb3_contcontrol.cai import CAI
+from sb3_contcontrol.common.schedules import DelayedActorUpdates, ExponentialSchedule
 
 __version__ = "0.1.0"
+
+__all__ = ["ADHDP", "CAI", "DelayedActorUpdates", "ExponentialSchedule"]

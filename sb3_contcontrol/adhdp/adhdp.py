@@ -1,0 +1,169 @@
+"""ADHDP: gradient ascent on the value (Prokhorov and Wunsch 1997; van Hasselt 2005, section 3.4.2)."""
+
+from typing import Any, ClassVar
+
+import numpy as np
+import torch as th
+from stable_baselines3.common.buffers import ReplayBuffer
+from stable_baselines3.common.noise import ActionNoise
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
+from stable_baselines3.common.utils import polyak_update
+from torch.nn import functional as F
+
+from sb3_contcontrol.adhdp.policies import ADHDPPolicy, MlpPolicy
+from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
+from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
+
+
+class ADHDP(ThesisOffPolicyAlgorithm):
+    """Action Dependent Heuristic Dynamic Programming: an actor that climbs the gradient of a Q critic.
+
+    D. Prokhorov and D. Wunsch, "Adaptive Critic Designs", IEEE TNN 1997;
+    H. van Hasselt, "Reinforcement Learning using Continuous Actions", Utrecht 2005, 3.4.2.
+
+    - critic: descend ½ (r + γ (1 - done) Q(s', A(s')) - Q(s, a))², i.e. θ_Q ← θ_Q + α δ ∂Q(s, a)/∂θ_Q
+    - actor (eq. 3.5): θ_A ← θ_A + β ∂Q(s, A(s))/∂A(s) · ∂A(s)/∂θ_A
+
+    A(s') in the target is clipped to [-1, 1], as an executed action would be; the actor's own
+    output is not, so it can drift outside the action range: the divergence the thesis describes.
+    Its remedy, the *delayed* version, updates the actor with a probability that grows over the
+    run: ``ADHDP(..., actor_update_probability=DelayedActorUpdates())``.
+
+    Takes every keyword of :class:`~sb3_contcontrol.common.off_policy.ThesisOffPolicyAlgorithm`;
+    the ones below have ADHDP's defaults. Presets: ``ADHDP("MlpPolicy", env, **ADHDP.presets["thesis"])``
+    or ``["replay"]``.
+
+    :param policy: the policy model to use (``"MlpPolicy"``)
+    :param env: the environment to learn from (if registered in Gym, can be str)
+    :param learning_rate: the critic's learning rate α
+    :param actor_learning_rate: the actor's learning rate β (None: the same as α)
+    :param online: thesis mode (one SGD update per step, no replay, no target network) or replay mode
+    :param buffer_size: size of the replay buffer (replay mode)
+    :param learning_starts: steps of random actions before learning starts
+    :param batch_size: minibatch size (replay mode)
+    :param tau: Polyak coefficient of the target networks, None for none (replay mode)
+    :param gamma: the discount factor
+    :param train_freq: update the model every ``train_freq`` steps (replay mode)
+    :param gradient_steps: gradient steps after each rollout (replay mode)
+    :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``exploration``,
+        ``exploration_std``, ``actor_update_probability``, ``tensorboard_log``, ``seed``, ...)
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": MlpPolicy}
+    presets: ClassVar[dict[str, dict[str, Any]]] = {
+        "thesis": {**THESIS_MODE, "learning_rate": 0.01},
+        "replay": {**REPLAY_MODE, "learning_rate": 1e-3},
+    }
+    policy: ADHDPPolicy
+
+    def __init__(
+        self,
+        policy: str | type[ADHDPPolicy],
+        env: GymEnv | str,
+        learning_rate: float | Schedule = 1e-3,
+        actor_learning_rate: float | Schedule | None = None,
+        online: bool = False,
+        buffer_size: int = 1_000_000,
+        learning_starts: int = 100,
+        batch_size: int = 256,
+        tau: float | None = 0.005,
+        gamma: float = 0.99,
+        train_freq: int | tuple[int, str] = 1,
+        gradient_steps: int = 1,
+        action_noise: ActionNoise | None = None,
+        replay_buffer_class: type[ReplayBuffer] | None = None,
+        replay_buffer_kwargs: dict[str, Any] | None = None,
+        _init_setup_model: bool = True,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(
+            policy,
+            env,
+            learning_rate,
+            actor_learning_rate=actor_learning_rate,
+            online=online,
+            buffer_size=buffer_size,
+            learning_starts=learning_starts,
+            batch_size=batch_size,
+            tau=tau,
+            gamma=gamma,
+            train_freq=train_freq,
+            gradient_steps=gradient_steps,
+            action_noise=action_noise,
+            replay_buffer_class=replay_buffer_class,
+            replay_buffer_kwargs=replay_buffer_kwargs,
+            _init_setup_model=_init_setup_model,
+            **kwargs,
+        )
+
+    def train(self, gradient_steps: int, batch_size: int = 256) -> None:
+        if self.online:
+            self._train_online()
+            return
+        self.policy.set_training_mode(True)
+        self._update_optimizer_learning_rates()
+        critic_losses, actor_losses, td_errors, actor_updates = [], [], [], []
+        for _ in range(gradient_steps):
+            self._n_updates += 1
+            data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
+            discounts = data.discounts if data.discounts is not None else self.gamma
+            with th.no_grad():
+                actor = self.actor_target if self.actor_target is not None else self.actor
+                critic = self.critic_target if self.critic_target is not None else self.critic
+                next_actions = actor(data.next_observations).clamp(-1.0, 1.0)
+                target = data.rewards + (1 - data.dones) * discounts * critic(data.next_observations, next_actions)
+            q_values = self.critic(data.observations, data.actions)
+            # Critic: descend ½ mean (r + γ Q(s', A(s')) - Q(s, a))².
+            critic_loss = 0.5 * F.mse_loss(q_values, target)
+            self.critic.optimizer.zero_grad()
+            critic_loss.backward()
+            self.critic.optimizer.step()
+
+            update_actor = self._draw_actor_update()
+            if update_actor:
+                # Actor (eq. 3.5): ascend Q(s, A(s)); only the actor's optimizer steps.
+                actor_loss = -self.critic(data.observations, self.actor(data.observations)).mean()
+                self.actor.optimizer.zero_grad()
+                actor_loss.backward()
+                self.actor.optimizer.step()
+                actor_losses.append(actor_loss.item())
+            if self.use_target_networks:
+                polyak_update(self._critic_params, self.critic_target.parameters(), self.tau)
+                polyak_update(self._actor_params, self.actor_target.parameters(), self.tau)
+            critic_losses.append(critic_loss.item())
+            td_errors.append((target - q_values).mean().item())
+            actor_updates.append(float(update_actor))
+
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        self.logger.record("train/critic_loss", np.mean(critic_losses))
+        if actor_losses:
+            self.logger.record("train/actor_loss", np.mean(actor_losses))
+        self.logger.record("train/td_error", np.mean(td_errors))
+        self.logger.record("train/actor_update_fraction", np.mean(actor_updates))
+
+    def _train_online(self) -> None:
+        """Thesis mode: one update from this step's transition(s), plain SGD."""
+        self._n_updates += 1
+        obs_and_next, actions, rewards, bootstrap = self._take_online_transition()
+        critic_lr, actor_lr = self._current_learning_rates()
+        n = actions.shape[0]
+        obs, next_obs = obs_and_next[:n], obs_and_next[n:]
+
+        with th.no_grad():
+            next_q = self.critic(next_obs, self.actor(next_obs).clamp(-1.0, 1.0))
+        q_value = self.critic(obs, actions)
+        # δ = r + γ (1 - done) Q(s', A(s')) - Q(s, a)
+        td_error = rewards + bootstrap * next_q - q_value.detach()
+        # Critic: θ_Q ← θ_Q + α δ ∂Q(s, a)/∂θ_Q
+        directions = th.autograd.grad(q_value, self._critic_params, grad_outputs=td_error)
+        self._sgd_step(self._critic_params, directions, critic_lr)
+
+        update_actor = self._draw_actor_update()
+        if update_actor:
+            # Actor (eq. 3.5): θ_A ← θ_A + β ∂Q(s, A(s))/∂A(s) · ∂A(s)/∂θ_A (summed over the step's envs)
+            policy_q = self.critic(obs, self.actor(obs))
+            directions = th.autograd.grad(policy_q.sum(), self._actor_params)
+            self._sgd_step(self._actor_params, directions, actor_lr)
+        self.logger.record_mean("train/td_error", float(td_error.mean()))
+        self.logger.record_mean("train/actor_update_fraction", float(update_actor))

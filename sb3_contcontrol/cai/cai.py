@@ -1,0 +1,217 @@
+"""Critic Actor Improvement (CAI), van Hasselt 2005, section 3.4.4; published as CACLA in 2007."""
+
+import math
+from typing import Any, ClassVar
+
+import numpy as np
+import torch as th
+from stable_baselines3.common.buffers import ReplayBuffer
+from stable_baselines3.common.noise import ActionNoise
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
+from stable_baselines3.common.utils import polyak_update
+from torch.nn import functional as F
+
+from sb3_contcontrol.cai.policies import CAIPolicy, MlpPolicy
+from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
+from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
+
+
+class CAI(ThesisOffPolicyAlgorithm):
+    """Critic Actor Improvement: a state-value critic and an actor that moves toward an action
+    only when that action turned out better than expected.
+
+    H. van Hasselt, "Reinforcement Learning using Continuous Actions", Utrecht 2005, 3.4.4;
+    H. van Hasselt and M. Wiering, "Reinforcement Learning in Continuous Action Spaces", ADPRL 2007 (CACLA).
+
+    With δ = r + γ (1 - done) V(s') - V(s):
+
+    - critic, TD(0) (eq. 3.4): θ_V ← θ_V + α δ ∂V(s)/∂θ_V
+    - actor, only if δ > 0:   θ_A ← θ_A + β (a - A(s)) ∂A(s)/∂θ_A
+
+    With ``variance=True`` (CACLA+Var, from the 2007 paper): a running variance of δ,
+    var ← (1 - β_v) var + β_v δ² (from var = 1), and the actor update is repeated
+    ⌈δ / √var⌉ times (in a minibatch, each sample's actor loss is weighted by that count).
+    The variance is updated before the count is taken, so the count is at most ⌈1 / √β_v⌉.
+
+    Takes every keyword of :class:`~sb3_contcontrol.common.off_policy.ThesisOffPolicyAlgorithm`
+    (exploration, delayed actor updates, thesis/replay mode); the ones below are CAI's own or
+    have CAI's defaults. Presets: ``CAI("MlpPolicy", env, **CAI.presets["thesis"])`` or ``["replay"]``.
+
+    :param policy: the policy model to use (``"MlpPolicy"``)
+    :param env: the environment to learn from (if registered in Gym, can be str)
+    :param learning_rate: the critic's learning rate α
+    :param actor_learning_rate: the actor's learning rate β (None: the same as α)
+    :param online: thesis mode (one SGD update per step, no replay, no target network) or replay mode
+    :param variance: CACLA+Var: repeat (or weight) actor updates by ⌈δ / √var⌉
+    :param variance_rate: β_v, the step size of the running variance of δ, in (0, 1]
+    :param buffer_size: size of the replay buffer (replay mode)
+    :param learning_starts: steps of random actions before learning starts
+    :param batch_size: minibatch size (replay mode)
+    :param tau: Polyak coefficient of the critic's target network, None for no target (replay mode)
+    :param gamma: the discount factor
+    :param train_freq: update the model every ``train_freq`` steps (replay mode)
+    :param gradient_steps: gradient steps after each rollout (replay mode)
+    :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``exploration``,
+        ``exploration_std``, ``actor_update_probability``, ``tensorboard_log``, ``seed``, ...)
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": MlpPolicy}
+    presets: ClassVar[dict[str, dict[str, Any]]] = {
+        "thesis": {**THESIS_MODE, "learning_rate": 0.01},
+        "replay": {**REPLAY_MODE, "learning_rate": 1e-3},
+    }
+    policy: CAIPolicy
+
+    def __init__(
+        self,
+        policy: str | type[CAIPolicy],
+        env: GymEnv | str,
+        learning_rate: float | Schedule = 1e-3,
+        actor_learning_rate: float | Schedule | None = None,
+        online: bool = False,
+        variance: bool = False,
+        variance_rate: float = 0.001,
+        buffer_size: int = 1_000_000,
+        learning_starts: int = 100,
+        batch_size: int = 256,
+        tau: float | None = 0.005,
+        gamma: float = 0.99,
+        train_freq: int | tuple[int, str] = 1,
+        gradient_steps: int = 1,
+        action_noise: ActionNoise | None = None,
+        replay_buffer_class: type[ReplayBuffer] | None = None,
+        replay_buffer_kwargs: dict[str, Any] | None = None,
+        _init_setup_model: bool = True,
+        **kwargs: Any,
+    ) -> None:
+        if not (isinstance(variance_rate, (int, float)) and 0 < variance_rate <= 1):
+            raise ValueError(f"variance_rate={variance_rate!r} is out of range: expected a number in (0, 1]")
+        super().__init__(
+            policy,
+            env,
+            learning_rate,
+            actor_learning_rate=actor_learning_rate,
+            online=online,
+            buffer_size=buffer_size,
+            learning_starts=learning_starts,
+            batch_size=batch_size,
+            tau=tau,
+            gamma=gamma,
+            train_freq=train_freq,
+            gradient_steps=gradient_steps,
+            action_noise=action_noise,
+            replay_buffer_class=replay_buffer_class,
+            replay_buffer_kwargs=replay_buffer_kwargs,
+            _init_setup_model=False,
+            **kwargs,
+        )
+        self.variance = variance
+        self.variance_rate = float(variance_rate)
+        self.td_error_variance = 1.0
+        if _init_setup_model:
+            self._setup_model()
+
+    def _actor_update_counts(self, td_error: np.ndarray) -> np.ndarray:
+        """How many times each sample moves the actor: 0 if δ ≤ 0, else 1, or ⌈δ / √var⌉ with ``variance``."""
+        if not self.variance:
+            return (td_error > 0).astype(np.float32)
+        # CACLA+Var: var ← (1 - β_v) var + β_v δ² (the batch's mean δ²), then ⌈δ / √var⌉ where δ > 0.
+        mean_square = float(np.mean(np.square(td_error)))
+        self.td_error_variance = (1 - self.variance_rate) * self.td_error_variance + self.variance_rate * mean_square
+        counts = np.ceil(td_error / math.sqrt(self.td_error_variance))
+        return np.where(td_error > 0, counts, 0.0).astype(np.float32)
+
+    def train(self, gradient_steps: int, batch_size: int = 256) -> None:
+        if self.online:
+            self._train_online()
+            return
+        self.policy.set_training_mode(True)
+        self._update_optimizer_learning_rates()
+        critic_losses, actor_losses, td_errors, updated_fractions = [], [], [], []
+        for _ in range(gradient_steps):
+            self._n_updates += 1
+            data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
+            discounts = data.discounts if data.discounts is not None else self.gamma
+            with th.no_grad():
+                bootstrap = self.critic_target if self.critic_target is not None else self.critic
+                target = data.rewards + (1 - data.dones) * discounts * bootstrap(data.next_observations)
+            values = self.critic(data.observations)
+            td_error = (target - values).detach()
+            # Critic: the minibatch form of TD(0) (eq. 3.4): descend ½ mean (target - V(s))².
+            critic_loss = 0.5 * F.mse_loss(values, target)
+            self.critic.optimizer.zero_grad()
+            critic_loss.backward()
+            self.critic.optimizer.step()
+
+            # Actor: squared error to the taken actions, only where δ > 0 (weighted by ⌈δ/√var⌉ with variance).
+            counts = self._actor_update_counts(td_error.numpy(force=True).ravel())
+            update_actor = bool(counts.any()) and self._draw_actor_update()
+            if update_actor:
+                weights = th.as_tensor(counts, device=self.device).view(-1, 1)
+                squared_error = (self.actor(data.observations) - data.actions).square().sum(dim=1, keepdim=True)
+                actor_loss = 0.5 * (weights * squared_error).mean()
+                self.actor.optimizer.zero_grad()
+                actor_loss.backward()
+                self.actor.optimizer.step()
+                actor_losses.append(actor_loss.item())
+            if self.critic_target is not None:
+                polyak_update(self._critic_params, self.critic_target.parameters(), self.tau)
+            critic_losses.append(critic_loss.item())
+            td_errors.append(td_error.mean().item())
+            updated_fractions.append(float(np.mean(counts > 0)) if update_actor else 0.0)
+
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        self.logger.record("train/critic_loss", np.mean(critic_losses))
+        if actor_losses:
+            self.logger.record("train/actor_loss", np.mean(actor_losses))
+        self._record_td_statistics(float(np.mean(td_errors)), float(np.mean(updated_fractions)))
+
+    def _train_online(self) -> None:
+        """Thesis mode: one update from this step's transition(s), plain SGD."""
+        self._n_updates += 1
+        obs_and_next, actions, rewards, bootstrap = self._take_online_transition()
+        critic_lr, actor_lr = self._current_learning_rates()
+        n = actions.shape[0]
+        obs = obs_and_next[:n]
+
+        both_values = self.critic(obs_and_next)
+        values, next_values = both_values[:n], both_values[n:].detach()
+        # δ = r + γ (1 - done) V(s') - V(s)
+        td_error = rewards + bootstrap * next_values - values.detach()
+        counts = self._actor_update_counts(td_error.numpy(force=True).ravel())
+        repeats = int(counts.max())
+        update_actor = repeats > 0 and self._draw_actor_update()
+        if not update_actor:
+            # Critic, TD(0) (eq. 3.4): θ_V ← θ_V + α δ ∂V(s)/∂θ_V
+            directions = th.autograd.grad(values, self._critic_params, grad_outputs=td_error)
+            self._sgd_step(self._critic_params, directions, critic_lr)
+        for repeat in range(repeats if update_actor else 0):
+            policy_actions = self.actor(obs)
+            # Actor, only where δ > 0: θ_A ← θ_A + β (a - A(s)) ∂A(s)/∂θ_A
+            actor_direction = actions - policy_actions.detach()
+            if n > 1:
+                actor_direction = actor_direction * th.as_tensor(counts > repeat, device=self.device).view(-1, 1)
+            if repeat == 0:
+                # The critic's TD(0) step and the first actor step come from one backward pass:
+                # the networks share no parameters, so this equals two separate updates.
+                directions = th.autograd.grad(
+                    (values, policy_actions),
+                    self._critic_params + self._actor_params,
+                    grad_outputs=(td_error, actor_direction),
+                )
+                n_critic = len(self._critic_params)
+                self._sgd_step(self._critic_params, directions[:n_critic], critic_lr)
+                self._sgd_step(self._actor_params, directions[n_critic:], actor_lr)
+            else:
+                directions = th.autograd.grad(policy_actions, self._actor_params, grad_outputs=actor_direction)
+                self._sgd_step(self._actor_params, directions, actor_lr)
+        self._record_td_statistics(float(td_error.mean()), float(np.mean(counts > 0)) if update_actor else 0.0, True)
+
+    def _record_td_statistics(self, td_error: float, updated_fraction: float, mean: bool = False) -> None:
+        """Log δ's mean, the fraction of samples that moved the actor and, with variance, var."""
+        record = self.logger.record_mean if mean else self.logger.record
+        record("train/td_error", td_error)
+        record("train/actor_update_fraction", updated_fraction)
+        if self.variance:
+            self.logger.record("train/td_error_variance", self.td_error_variance)

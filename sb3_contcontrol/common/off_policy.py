@@ -1,0 +1,356 @@
+"""The base class the thesis's methods share: SB3's OffPolicyAlgorithm plus the thesis's
+exploration, delayed actor updates and online ("thesis mode") learning."""
+
+import math
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.buffers import ReplayBuffer
+from stable_baselines3.common.noise import ActionNoise
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
+from stable_baselines3.common.utils import FloatSchedule, update_learning_rate
+
+from sb3_contcontrol.common.policies import ActorCriticPolicy
+from sb3_contcontrol.common.schedules import ExponentialSchedule
+
+EXPLORATIONS = ("gaussian", "epsilon_greedy")
+
+SelfThesisAlgorithm = TypeVar("SelfThesisAlgorithm", bound="ThesisOffPolicyAlgorithm")
+
+
+def _check_rate(name: str, value: float | Schedule | None, allow_none: bool = False) -> None:
+    if value is None and allow_none:
+        return
+    if callable(value):
+        return
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise ValueError(f"{name}={value!r} is out of range: expected a number > 0 or a schedule")
+
+
+class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
+    """SB3's off-policy algorithm with what the thesis's four methods share.
+
+    - **Exploration** (thesis 3.3): ``"gaussian"`` adds N(0, σ²) to the greedy action in the
+      scaled space [-1, 1]^d (σ fixed, 0.1 in the thesis); ``"epsilon_greedy"`` takes a uniform
+      random action with probability ε, which decays exponentially from
+      ``exploration_initial_eps`` to ``exploration_final_eps`` over ``exploration_fraction`` of
+      the run (1 to 0.01 over the whole run in the thesis); None adds nothing. An SB3
+      ``action_noise``, if given, is added on top. Executed actions are clipped to [-1, 1].
+    - **Delayed actor updates** (3.4.2): each update moves the actor with probability
+      ``actor_update_probability`` (a float or a schedule of the remaining progress;
+      :class:`~sb3_contcontrol.common.schedules.DelayedActorUpdates` is the thesis's 1 - p(t)).
+    - **Two modes.** Thesis mode (``online=True``): after every environment step, one update
+      from that step's transition alone (one per env with several envs, applied together), plain
+      SGD, no replay buffer, no target network; ``buffer_size``, ``batch_size``, ``tau``,
+      ``train_freq`` and ``gradient_steps`` are not used. Replay mode (``online=False``): SB3's
+      replay buffer, minibatches, the policy's optimizer (Adam) and, unless ``tau`` is None,
+      Polyak-averaged target networks.
+
+    :param policy: the policy model to use
+    :param env: the environment to learn from (if registered in Gym, can be str)
+    :param learning_rate: the critic's learning rate (α), a float or a schedule
+    :param actor_learning_rate: the actor's learning rate (β); None uses ``learning_rate``
+    :param online: thesis mode (True) or replay mode (False), see above
+    :param buffer_size: size of the replay buffer (replay mode)
+    :param learning_starts: steps of uniformly random actions before learning starts
+    :param batch_size: minibatch size (replay mode)
+    :param tau: Polyak coefficient of the target networks in (0, 1], or None for no target networks (replay mode)
+    :param gamma: the discount factor, in [0, 1]
+    :param train_freq: update the model every ``train_freq`` steps (replay mode)
+    :param gradient_steps: gradient steps after each rollout (replay mode)
+    :param exploration: ``"gaussian"``, ``"epsilon_greedy"`` or None
+    :param exploration_std: σ of Gaussian exploration in the scaled action space (>= 0)
+    :param exploration_initial_eps: ε at the start of the run, in (0, 1]
+    :param exploration_final_eps: ε from ``exploration_fraction`` of the run on, in (0, 1]
+    :param exploration_fraction: fraction of the run over which ε decays, in (0, 1]
+    :param actor_update_probability: chance that an update moves the actor: a float in [0, 1] or a schedule
+    :param action_noise: an SB3 action noise added after the exploration above
+    :param replay_buffer_class: replay buffer class (replay mode)
+    :param replay_buffer_kwargs: keyword arguments for the replay buffer
+    :param optimize_memory_usage: SB3's memory-efficient replay buffer
+    :param stats_window_size: episodes averaged in the rollout logs
+    :param tensorboard_log: the log location for tensorboard (if None, no logging)
+    :param policy_kwargs: additional arguments for the policy
+    :param verbose: 0 quiet, 1 info, 2 debug
+    :param seed: seed for the pseudo random generators
+    :param device: device (cpu, cuda, ...) on which the code should be run
+    :param _init_setup_model: whether to build the networks at the creation of the instance
+    """
+
+    policy: ActorCriticPolicy
+    default_total_timesteps: ClassVar[int] = 100_000
+    presets: ClassVar[dict[str, dict[str, Any]]] = {}
+
+    def __init__(
+        self,
+        policy: str | type[ActorCriticPolicy],
+        env: GymEnv | str,
+        learning_rate: float | Schedule,
+        actor_learning_rate: float | Schedule | None = None,
+        online: bool = False,
+        buffer_size: int = 1_000_000,
+        learning_starts: int = 100,
+        batch_size: int = 256,
+        tau: float | None = 0.005,
+        gamma: float = 0.99,
+        train_freq: int | tuple[int, str] = 1,
+        gradient_steps: int = 1,
+        exploration: str | None = "gaussian",
+        exploration_std: float = 0.1,
+        exploration_initial_eps: float = 1.0,
+        exploration_final_eps: float = 0.01,
+        exploration_fraction: float = 1.0,
+        actor_update_probability: float | Schedule = 1.0,
+        action_noise: ActionNoise | None = None,
+        replay_buffer_class: type[ReplayBuffer] | None = None,
+        replay_buffer_kwargs: dict[str, Any] | None = None,
+        optimize_memory_usage: bool = False,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        policy_kwargs: dict[str, Any] | None = None,
+        verbose: int = 0,
+        seed: int | None = None,
+        device: th.device | str = "auto",
+        _init_setup_model: bool = True,
+    ) -> None:
+        _check_rate("learning_rate", learning_rate)
+        _check_rate("actor_learning_rate", actor_learning_rate, allow_none=True)
+        if not (isinstance(gamma, (int, float)) and 0 <= gamma <= 1):
+            raise ValueError(f"gamma={gamma!r} is out of range: expected a number in [0, 1]")
+        if tau is not None and not (isinstance(tau, (int, float)) and 0 < tau <= 1):
+            raise ValueError(
+                f"tau={tau!r} is out of range: expected a number in (0, 1], or None for no target networks"
+            )
+        if exploration is not None and exploration not in EXPLORATIONS:
+            raise ValueError(f"exploration={exploration!r} is unknown: expected one of {EXPLORATIONS} or None")
+        if not (isinstance(exploration_std, (int, float)) and math.isfinite(exploration_std) and exploration_std >= 0):
+            raise ValueError(f"exploration_std={exploration_std!r} is out of range: expected a number >= 0")
+        for name, value in (
+            ("exploration_initial_eps", exploration_initial_eps),
+            ("exploration_final_eps", exploration_final_eps),
+            ("exploration_fraction", exploration_fraction),
+        ):
+            if not (isinstance(value, (int, float)) and 0 < value <= 1):
+                raise ValueError(f"{name}={value!r} is out of range: expected a number in (0, 1]")
+        if not callable(actor_update_probability) and not (
+            isinstance(actor_update_probability, (int, float)) and 0 <= actor_update_probability <= 1
+        ):
+            raise ValueError(
+                f"actor_update_probability={actor_update_probability!r} is out of range: "
+                "expected a probability in [0, 1] or a schedule"
+            )
+        policy_kwargs = dict(policy_kwargs or {})
+        if "use_target_networks" in policy_kwargs:
+            raise ValueError("policy_kwargs['use_target_networks'] is set by the algorithm: pass tau (None for none)")
+        policy_kwargs["use_target_networks"] = not online and tau is not None
+
+        super().__init__(
+            policy,
+            env,
+            learning_rate,
+            buffer_size=1 if online else buffer_size,
+            learning_starts=learning_starts,
+            batch_size=batch_size,
+            tau=1.0 if tau is None else tau,
+            gamma=gamma,
+            train_freq=1 if online else train_freq,
+            gradient_steps=1 if online else gradient_steps,
+            action_noise=action_noise,
+            replay_buffer_class=replay_buffer_class,
+            replay_buffer_kwargs=replay_buffer_kwargs,
+            optimize_memory_usage=optimize_memory_usage,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            verbose=verbose,
+            device=device,
+            seed=seed,
+            sde_support=False,
+            supported_action_spaces=(spaces.Box,),
+            support_multi_env=True,
+        )
+        assert isinstance(self.action_space, spaces.Box)
+        if not (np.all(np.isfinite(self.action_space.low)) and np.all(np.isfinite(self.action_space.high))):
+            raise ValueError(
+                f"action_space={self.action_space} is unbounded: these methods need finite bounds "
+                "(actions are learnt in the scaled space [-1, 1])"
+            )
+        self.online = online
+        self.use_target_networks = not online and tau is not None
+        self.actor_learning_rate = actor_learning_rate
+        self.exploration = exploration
+        self.exploration_std = float(exploration_std)
+        self.exploration_initial_eps = float(exploration_initial_eps)
+        self.exploration_final_eps = float(exploration_final_eps)
+        self.exploration_fraction = float(exploration_fraction)
+        self.exploration_rate = self.exploration_initial_eps if exploration == "epsilon_greedy" else 0.0
+        self.actor_update_probability = actor_update_probability
+        self._online_transition: tuple[np.ndarray, ...] | None = None
+
+        if _init_setup_model:
+            self._setup_model()
+
+    def _setup_model(self) -> None:
+        super()._setup_model()
+        self._create_aliases()
+        self.actor_lr_schedule = (
+            self.lr_schedule if self.actor_learning_rate is None else FloatSchedule(self.actor_learning_rate)
+        )
+        self.exploration_schedule = ExponentialSchedule(
+            self.exploration_initial_eps, self.exploration_final_eps, self.exploration_fraction
+        )
+        self.actor_update_schedule = FloatSchedule(self.actor_update_probability)
+        if self.online:
+            stateful = (th.nn.modules.batchnorm._BatchNorm, th.nn.modules.dropout._DropoutNd)
+            if any(isinstance(module, stateful) for module in self.policy.modules()):
+                raise ValueError(
+                    "online=True (thesis mode) does not support batch norm or dropout in the policy: "
+                    "its update runs the networks in evaluation mode"
+                )
+
+    def _create_aliases(self) -> None:
+        self.actor = self.policy.actor
+        self.critic = self.policy.critic
+        self.actor_target = self.policy.actor_target
+        self.critic_target = self.policy.critic_target
+        self._actor_params = list(self.actor.parameters())
+        self._critic_params = list(self.critic.parameters())
+
+    def _excluded_save_params(self) -> list[str]:
+        return [
+            *super()._excluded_save_params(),
+            "actor",
+            "critic",
+            "actor_target",
+            "critic_target",
+            "_actor_params",
+            "_critic_params",
+            "_online_transition",
+        ]
+
+    def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
+        return ["policy", "actor.optimizer", "critic.optimizer"], []
+
+    def learn(
+        self: SelfThesisAlgorithm,
+        total_timesteps: int | None = None,
+        callback: MaybeCallback = None,
+        log_interval: int = 4,
+        tb_log_name: str | None = None,
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> SelfThesisAlgorithm:
+        """Train the model; ``total_timesteps`` defaults to ``default_total_timesteps`` (100,000).
+
+        See ``stable_baselines3.common.base_class.BaseAlgorithm.learn`` for the other parameters;
+        ``tb_log_name`` defaults to the algorithm's class name.
+        """
+        return super().learn(
+            total_timesteps=self.default_total_timesteps if total_timesteps is None else total_timesteps,
+            callback=callback,
+            log_interval=log_interval,
+            tb_log_name=type(self).__name__ if tb_log_name is None else tb_log_name,
+            reset_num_timesteps=reset_num_timesteps,
+            progress_bar=progress_bar,
+        )
+
+    # ---- acting -------------------------------------------------------------------------
+
+    def _sample_action(
+        self, learning_starts: int, action_noise: ActionNoise | None = None, n_envs: int = 1
+    ) -> tuple[np.ndarray, np.ndarray]:
+        if self.num_timesteps < learning_starts:
+            return super()._sample_action(learning_starts, action_noise, n_envs)
+        observation = th.as_tensor(self._last_obs, device=self.device)
+        with th.no_grad():
+            scaled_action = self.policy._predict(observation).cpu().numpy()
+        if self.exploration == "gaussian" and self.exploration_std > 0:
+            scaled_action = scaled_action + np.random.normal(0.0, self.exploration_std, scaled_action.shape)
+        elif self.exploration == "epsilon_greedy":
+            explore = np.random.random_sample(n_envs) < self.exploration_rate
+            if explore.any():
+                scaled_action[explore] = np.random.uniform(-1.0, 1.0, (int(explore.sum()), scaled_action.shape[1]))
+        if action_noise is not None:
+            scaled_action = scaled_action + action_noise()
+        buffer_action = np.clip(scaled_action, -1.0, 1.0).astype(np.float32)
+        return self.policy.unscale_action(buffer_action), buffer_action
+
+    def _on_step(self) -> None:
+        if self.exploration == "epsilon_greedy":
+            self.exploration_rate = self.exploration_schedule(self._current_progress_remaining)
+            self.logger.record("rollout/exploration_rate", self.exploration_rate)
+        elif self.exploration == "gaussian":
+            self.logger.record("rollout/exploration_std", self.exploration_std)
+
+    # ---- thesis mode: the latest transition instead of a replay buffer -------------------
+
+    def _store_transition(
+        self,
+        replay_buffer: ReplayBuffer,
+        buffer_action: np.ndarray,
+        new_obs: np.ndarray | dict[str, np.ndarray],
+        reward: np.ndarray,
+        dones: np.ndarray,
+        infos: list[dict[str, Any]],
+    ) -> None:
+        if not self.online:
+            super()._store_transition(replay_buffer, buffer_action, new_obs, reward, dones, infos)
+            return
+        # The policy learns from what it sees: observations and rewards as VecNormalize gives them.
+        next_obs = new_obs
+        terminals = dones.astype(np.float32)
+        if dones.any():
+            next_obs = np.array(new_obs, copy=True)
+            for i in np.flatnonzero(dones):
+                if infos[i].get("terminal_observation") is not None:
+                    next_obs[i] = infos[i]["terminal_observation"]
+                # A time-limit truncation is not terminal: bootstrap through it.
+                if infos[i].get("TimeLimit.truncated", False):
+                    terminals[i] = 0.0
+        self._online_transition = (self._last_obs, buffer_action, reward, next_obs, terminals)
+        self._last_obs = new_obs
+        if self._vec_normalize_env is not None:
+            self._last_original_obs = self._vec_normalize_env.get_original_obs()
+
+    def _take_online_transition(self) -> tuple[th.Tensor, th.Tensor, th.Tensor, th.Tensor]:
+        """The latest transition(s) as tensors, each with a batch dimension of n (the number of envs):
+        (s and s' stacked, 2n rows), a, r, and the bootstrap factor γ (1 - done)."""
+        assert self._online_transition is not None, "no transition collected yet"
+        obs, actions, rewards, next_obs, terminals = self._online_transition
+        self._online_transition = None
+        device = self.device
+        return (
+            th.as_tensor(np.concatenate((obs, next_obs)), device=device),
+            th.as_tensor(actions, device=device),
+            th.as_tensor(rewards, dtype=th.float32, device=device).view(-1, 1),
+            th.as_tensor(self.gamma * (1.0 - terminals), dtype=th.float32, device=device).view(-1, 1),
+        )
+
+    # ---- pieces of the update rules ------------------------------------------------------
+
+    @staticmethod
+    def _sgd_step(params: list[th.Tensor], directions: tuple[th.Tensor, ...], step_size: float) -> None:
+        """θ ← θ + step_size · direction, for every parameter at once (plain SGD, thesis mode)."""
+        with th.no_grad():
+            th._foreach_add_(params, directions, alpha=step_size)
+
+    def _current_learning_rates(self) -> tuple[float, float]:
+        """(α, β) at this point of the run."""
+        progress = self._current_progress_remaining
+        return self.lr_schedule(progress), self.actor_lr_schedule(progress)
+
+    def _update_optimizer_learning_rates(self) -> None:
+        critic_lr, actor_lr = self._current_learning_rates()
+        update_learning_rate(self.critic.optimizer, critic_lr)
+        update_learning_rate(self.actor.optimizer, actor_lr)
+        self.logger.record("train/learning_rate", critic_lr)
+        self.logger.record("train/actor_learning_rate", actor_lr)
+
+    def _draw_actor_update(self) -> bool:
+        """Whether this update moves the actor (the thesis's delayed actor updates)."""
+        probability = self.actor_update_schedule(self._current_progress_remaining)
+        self.logger.record("train/actor_update_probability", probability)
+        return probability >= 1.0 or np.random.random_sample() < probability

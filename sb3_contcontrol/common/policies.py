@@ -1,0 +1,288 @@
+"""Networks shared by the methods: a deterministic actor, a state-value critic, and a policy
+that holds an actor, a critic and (optionally) their target copies."""
+
+from typing import Any
+
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.policies import BaseModel, BasePolicy
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, FlattenExtractor, create_mlp
+from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
+from torch import nn
+
+DEFAULT_NET_ARCH = [64, 64]
+
+
+class MLP(nn.Sequential):
+    """``nn.Sequential`` that calls each layer's ``forward`` directly.
+
+    The result is the same; what is skipped is the per-layer hook dispatch of ``nn.Module.__call__``,
+    which costs more than the arithmetic in the small networks of thesis mode (batch size 1).
+    Hooks registered on the individual layers are therefore not run.
+    """
+
+    def forward(self, x: th.Tensor) -> th.Tensor:
+        for layer in self:
+            x = layer.forward(x)
+        return x
+
+
+class Actor(BasePolicy):
+    """A(s): one action per state, in SB3's scaled action space [-1, 1]^d.
+
+    The output layer is linear, as in the thesis: the actor may step outside [-1, 1] during
+    learning (the executed and the greedy action are clipped). Pass ``output_activation=nn.Tanh``
+    to squash it instead.
+
+    :param observation_space: the observation space
+    :param action_space: the (Box) action space
+    :param net_arch: hidden layer sizes
+    :param features_extractor: the network that turns observations into features
+    :param features_dim: number of features
+    :param activation_fn: activation after each hidden layer
+    :param output_activation: optional module class applied to the output (e.g. ``nn.Tanh``)
+    :param normalize_images: whether to divide image observations by 255
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Space,
+        action_space: spaces.Box,
+        net_arch: list[int],
+        features_extractor: BaseFeaturesExtractor,
+        features_dim: int,
+        activation_fn: type[nn.Module] = nn.Tanh,
+        output_activation: type[nn.Module] | None = None,
+        normalize_images: bool = True,
+    ) -> None:
+        # squash_output=True tells SB3 that the output lives in [-1, 1] and is unscaled at the edge.
+        super().__init__(
+            observation_space,
+            action_space,
+            features_extractor=features_extractor,
+            normalize_images=normalize_images,
+            squash_output=True,
+        )
+        self.net_arch = net_arch
+        self.features_dim = features_dim
+        self.activation_fn = activation_fn
+        self.output_activation = output_activation
+        layers = create_mlp(features_dim, int(action_space.shape[0]), net_arch, activation_fn)
+        if output_activation is not None:
+            layers.append(output_activation())
+        self.mu = MLP(*layers)
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data = super()._get_constructor_parameters()
+        data.update(
+            net_arch=self.net_arch,
+            features_dim=self.features_dim,
+            activation_fn=self.activation_fn,
+            output_activation=self.output_activation,
+            features_extractor=self.features_extractor,
+        )
+        return data
+
+    def forward(self, obs: th.Tensor) -> th.Tensor:
+        return self.mu(self.extract_features(obs, self.features_extractor))
+
+    def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
+        return self(observation).clamp(-1.0, 1.0)
+
+
+class StateValueCritic(BaseModel):
+    """V(s): the state-value critic of Critic Actor Improvement, learnt by TD(0) (eq. 3.4).
+
+    :param observation_space: the observation space
+    :param action_space: the action space (unused by the network; kept for SB3's BaseModel)
+    :param net_arch: hidden layer sizes
+    :param features_extractor: the network that turns observations into features
+    :param features_dim: number of features
+    :param activation_fn: activation after each hidden layer
+    :param normalize_images: whether to divide image observations by 255
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Space,
+        action_space: spaces.Space,
+        net_arch: list[int],
+        features_extractor: BaseFeaturesExtractor,
+        features_dim: int,
+        activation_fn: type[nn.Module] = nn.Tanh,
+        normalize_images: bool = True,
+    ) -> None:
+        super().__init__(
+            observation_space,
+            action_space,
+            features_extractor=features_extractor,
+            normalize_images=normalize_images,
+        )
+        self.value_net = MLP(*create_mlp(features_dim, 1, net_arch, activation_fn))
+
+    def forward(self, obs: th.Tensor) -> th.Tensor:
+        return self.value_net(self.extract_features(obs, self.features_extractor))
+
+
+class ActionValueCritic(BaseModel):
+    """Q(s, a): an action-value critic on the concatenation of state features and the action.
+
+    :param observation_space: the observation space
+    :param action_space: the (Box) action space
+    :param net_arch: hidden layer sizes
+    :param features_extractor: the network that turns observations into features
+    :param features_dim: number of features
+    :param activation_fn: activation after each hidden layer
+    :param normalize_images: whether to divide image observations by 255
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Space,
+        action_space: spaces.Box,
+        net_arch: list[int],
+        features_extractor: BaseFeaturesExtractor,
+        features_dim: int,
+        activation_fn: type[nn.Module] = nn.Tanh,
+        normalize_images: bool = True,
+    ) -> None:
+        super().__init__(
+            observation_space,
+            action_space,
+            features_extractor=features_extractor,
+            normalize_images=normalize_images,
+        )
+        action_dim = int(action_space.shape[0])
+        self.q_net = MLP(*create_mlp(features_dim + action_dim, 1, net_arch, activation_fn))
+
+    def forward(self, obs: th.Tensor, actions: th.Tensor) -> th.Tensor:
+        features = self.extract_features(obs, self.features_extractor)
+        return self.q_net(th.cat((features, actions), dim=1))
+
+
+def split_net_arch(net_arch: list[int] | dict[str, list[int]] | None, critic_key: str) -> tuple[list[int], list[int]]:
+    """Hidden sizes (actor, critic) from a list (both the same) or a dict with ``pi`` and ``critic_key``."""
+    if net_arch is None:
+        return list(DEFAULT_NET_ARCH), list(DEFAULT_NET_ARCH)
+    if isinstance(net_arch, dict):
+        missing = {"pi", critic_key} - set(net_arch)
+        if missing:
+            raise ValueError(f"net_arch={net_arch!r} lacks {sorted(missing)}: expected keys 'pi' and {critic_key!r}")
+        return list(net_arch["pi"]), list(net_arch[critic_key])
+    return list(net_arch), list(net_arch)
+
+
+class ActorCriticPolicy(BasePolicy):
+    """An actor A(s), a critic, their optimizers and, with ``use_target_networks``, target copies.
+
+    Subclasses say which critic (``_make_critic``) and whether the actor has a target copy.
+    The greedy action is the actor's output clipped to [-1, 1].
+
+    :param observation_space: the observation space
+    :param action_space: the (Box) action space
+    :param lr_schedule: learning-rate schedule of the optimizers (the algorithm sets each one's rate)
+    :param net_arch: hidden sizes, a list for both networks or a dict with ``pi`` and the critic's key
+    :param activation_fn: activation after each hidden layer (the thesis's networks are sigmoidal: tanh)
+    :param actor_output_activation: optional module class on the actor's output (e.g. ``nn.Tanh``)
+    :param use_target_networks: keep Polyak-averaged target copies for bootstrapping (replay mode)
+    :param features_extractor_class: features extractor to use
+    :param features_extractor_kwargs: keyword arguments for the features extractor
+    :param normalize_images: whether to divide image observations by 255
+    :param optimizer_class: the optimizer of replay mode (thesis mode uses plain SGD)
+    :param optimizer_kwargs: keyword arguments for the optimizer
+    """
+
+    critic_key = "vf"
+    actor_has_target = False
+
+    def __init__(
+        self,
+        observation_space: spaces.Space,
+        action_space: spaces.Box,
+        lr_schedule: Schedule,
+        net_arch: list[int] | dict[str, list[int]] | None = None,
+        activation_fn: type[nn.Module] = nn.Tanh,
+        actor_output_activation: type[nn.Module] | None = None,
+        use_target_networks: bool = False,
+        features_extractor_class: type[BaseFeaturesExtractor] = FlattenExtractor,
+        features_extractor_kwargs: dict[str, Any] | None = None,
+        normalize_images: bool = True,
+        optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
+        optimizer_kwargs: dict[str, Any] | None = None,
+    ) -> None:
+        super().__init__(
+            observation_space,
+            action_space,
+            features_extractor_class,
+            features_extractor_kwargs,
+            optimizer_class=optimizer_class,
+            optimizer_kwargs=optimizer_kwargs,
+            normalize_images=normalize_images,
+            squash_output=True,
+        )
+        self.net_arch = net_arch
+        self.actor_net_arch, self.critic_net_arch = split_net_arch(net_arch, self.critic_key)
+        self.activation_fn = activation_fn
+        self.actor_output_activation = actor_output_activation
+        self.use_target_networks = use_target_networks
+        self.actor_target: Actor | None = None
+        self.critic_target: nn.Module | None = None
+        self._build(lr_schedule)
+
+    def _build(self, lr_schedule: Schedule) -> None:
+        self.actor = self._make_actor()
+        self.actor.optimizer = self.optimizer_class(self.actor.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)  # type: ignore[call-arg]
+        self.critic = self._make_critic()
+        self.critic.optimizer = self.optimizer_class(
+            self.critic.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs
+        )  # type: ignore[call-arg]
+        if self.use_target_networks:
+            self.critic_target = self._make_critic()
+            self.critic_target.load_state_dict(self.critic.state_dict())
+            self.critic_target.set_training_mode(False)
+            if self.actor_has_target:
+                self.actor_target = self._make_actor()
+                self.actor_target.load_state_dict(self.actor.state_dict())
+                self.actor_target.set_training_mode(False)
+
+    def _make_actor(self) -> Actor:
+        features_extractor = self.make_features_extractor()
+        return Actor(
+            self.observation_space,
+            self.action_space,
+            net_arch=self.actor_net_arch,
+            features_extractor=features_extractor,
+            features_dim=features_extractor.features_dim,
+            activation_fn=self.activation_fn,
+            output_activation=self.actor_output_activation,
+            normalize_images=self.normalize_images,
+        ).to(self.device)
+
+    def _make_critic(self) -> nn.Module:
+        raise NotImplementedError
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data = super()._get_constructor_parameters()
+        data.update(
+            net_arch=self.net_arch,
+            activation_fn=self.activation_fn,
+            actor_output_activation=self.actor_output_activation,
+            use_target_networks=self.use_target_networks,
+            lr_schedule=self._dummy_schedule,
+            optimizer_class=self.optimizer_class,
+            optimizer_kwargs=self.optimizer_kwargs,
+            features_extractor_class=self.features_extractor_class,
+            features_extractor_kwargs=self.features_extractor_kwargs,
+        )
+        return data
+
+    def forward(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
+        return self._predict(observation, deterministic=deterministic)
+
+    def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
+        return self.actor._predict(observation)
+
+    def set_training_mode(self, mode: bool) -> None:
+        # SB3 calls this on every collection step; only walk the modules when the mode changes.
+        if mode != self.training:
+            super().set_training_mode(mode)
