@@ -8,9 +8,10 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from sb3_contcontrol.envs import GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
+from stable_baselines3.common.callbacks import BaseCallback
 
 import sb3_contcontrol  # noqa: F401  (registers the environments)
+from sb3_contcontrol.envs import GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
 
 TRACKING_TASKS = ("ThesisTracking-v0", "ThesisTrackingObstacle-v0")
 CART_POLE_TASKS = ("ThesisCartPole-v0",)
@@ -60,3 +61,40 @@ def reference_policies(env_id: str) -> dict[str, Any]:
 
 def score_unit(env_id: str) -> str:
     return "steps balanced (of 1000)" if env_id in CART_POLE_TASKS else "mean reward per step"
+
+
+class PeriodicEvaluation(BaseCallback):
+    """Scores the greedy policy every ``eval_every`` steps (and at the end) with :func:`evaluate`.
+
+    The scores land in ``self.history`` as ``(timesteps, mean score, scores)`` and in the logger
+    as ``eval/score``.
+
+    :param env_id: the task to evaluate on (a fresh env, separate seeds from training)
+    :param eval_every: steps between evaluations
+    :param n_episodes: evaluation episodes each time
+    :param seed: first evaluation seed
+    """
+
+    def __init__(self, env_id: str, eval_every: int, n_episodes: int = 10, seed: int = 10_000) -> None:
+        super().__init__()
+        self.env_id = env_id
+        self.eval_every = eval_every
+        self.n_episodes = n_episodes
+        self.eval_seed = seed
+        self.history: list[tuple[int, float, list[float]]] = []
+        self._next = eval_every
+
+    def _evaluate(self) -> None:
+        scores = evaluate(self.model, self.env_id, self.n_episodes, self.eval_seed)
+        self.history.append((self.num_timesteps, float(np.mean(scores)), scores.tolist()))
+        self.logger.record("eval/score", float(np.mean(scores)))
+
+    def _on_step(self) -> bool:
+        if self.num_timesteps >= self._next:
+            self._next += self.eval_every
+            self._evaluate()
+        return True
+
+    def _on_training_end(self) -> None:
+        if not self.history or self.history[-1][0] != self.num_timesteps:
+            self._evaluate()

@@ -7,10 +7,10 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env as gym_check_env
-from sb3_contcontrol.envs import ThesisCartPoleEnv, ThesisTrackingEnv, ThesisTrackingObstacleEnv
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import sb3_contcontrol  # noqa: F401  (registers the environments)
+from sb3_contcontrol.envs import ThesisCartPoleEnv, ThesisTrackingEnv, ThesisTrackingObstacleEnv
 
 ENV_IDS = ["ThesisTracking-v0", "ThesisTrackingObstacle-v0", "ThesisCartPole-v0"]
 

@@ -3,11 +3,11 @@
 import gymnasium as gym
 import numpy as np
 import pytest
-from sb3_contcontrol.envs import GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 
 import sb3_contcontrol  # noqa: F401
+from sb3_contcontrol.envs import GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
 
 
 def mean_reward_per_step(env_id, make_policy, seeds):

@@ -172,12 +172,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             supported_action_spaces=(spaces.Box,),
             support_multi_env=True,
         )
-        assert isinstance(self.action_space, spaces.Box)
-        if not (np.all(np.isfinite(self.action_space.low)) and np.all(np.isfinite(self.action_space.high))):
-            raise ValueError(
-                f"action_space={self.action_space} is unbounded: these methods need finite bounds "
-                "(actions are learnt in the scaled space [-1, 1])"
-            )
+        # SB3 has already refused non-Box and unbounded action spaces, with its own messages.
         self.online = online
         self.use_target_networks = not online and tau is not None
         self.actor_learning_rate = actor_learning_rate

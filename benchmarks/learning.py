@@ -1,0 +1,161 @@
+"""How well the methods learn the thesis tasks: final greedy scores over seeds, beside TD3.
+
+    python -m benchmarks.learning --methods CAI ADHDP ADHDP-delayed TD3 --tasks ThesisCartPole-v0 \
+        --seeds 10 --steps 100000 --jobs 2 --out results/learning.jsonl
+
+Each run trains one method on one task with one seed and scores the greedy policy with the
+spec's protocol (see ``benchmarks.scoring``). Runs go to ``--out`` one JSON line each, written
+when the run finishes; a run already in the file is not run again, so an interrupted command
+picks up where it stopped. The summary table is printed at the end (and by ``--summary``).
+"""
+
+import argparse
+import json
+import os
+import time
+from collections import defaultdict
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from benchmarks.scoring import CART_POLE_TASKS, PeriodicEvaluation, score_unit
+
+# Thesis-mode hyperparameters per task, tuned on seeds outside the benchmark's (see README).
+TASK_SETTINGS: dict[str, dict[str, Any]] = {
+    "ThesisCartPole-v0": {"gamma": 0.99, "exploration_std": 0.3, "learning_rate": 1e-3, "net_arch": [64]},
+    "ThesisTracking-v0": {"gamma": 0.9, "exploration_std": 0.1, "learning_rate": 1e-2, "net_arch": [64]},
+    "ThesisTrackingObstacle-v0": {"gamma": 0.9, "exploration_std": 0.1, "learning_rate": 1e-2, "net_arch": [64]},
+}
+
+METHODS = ("CAI", "CAI-var", "ADHDP", "ADHDP-delayed", "TD3", "DDPG")
+
+
+def build_model(method: str, env_id: str, seed: int, overrides: dict[str, Any] | None = None) -> Any:
+    """The model of ``method`` for ``env_id``: the thesis methods in thesis mode, SB3's baselines as usual."""
+    import torch as th
+    from stable_baselines3 import DDPG, TD3
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates
+
+    settings = {**TASK_SETTINGS.get(env_id, TASK_SETTINGS["ThesisTracking-v0"]), **(overrides or {})}
+    net_arch = settings.pop("net_arch")
+    if method in ("TD3", "DDPG"):
+        import gymnasium as gym
+
+        action_dim = gym.make(env_id).action_space.shape[0]
+        noise = NormalActionNoise(np.zeros(action_dim), 0.1 * np.ones(action_dim))
+        algorithm = TD3 if method == "TD3" else DDPG
+        return algorithm("MlpPolicy", env_id, gamma=settings["gamma"], action_noise=noise, seed=seed)
+    algorithm = {"CAI": CAI, "CAI-var": CAI, "ADHDP": ADHDP, "ADHDP-delayed": ADHDP}[method]
+    kwargs = {**algorithm.presets["thesis"], **settings}
+    if method == "CAI-var":
+        kwargs["variance"] = True
+    if method == "ADHDP-delayed":
+        kwargs["actor_update_probability"] = DelayedActorUpdates()
+    kwargs["policy_kwargs"] = {"net_arch": net_arch, "activation_fn": th.nn.Tanh}
+    return algorithm("MlpPolicy", env_id, seed=seed, **kwargs)
+
+
+def run_one(method: str, env_id: str, seed: int, steps: int, eval_episodes: int, overrides: dict | None = None) -> dict:
+    """Train and score one run; returns its record (final score, learning curve, wall time)."""
+    import torch as th
+
+    th.set_num_threads(1)
+    model = build_model(method, env_id, seed, overrides)
+    evaluation = PeriodicEvaluation(env_id, eval_every=max(steps // 10, 1), n_episodes=eval_episodes)
+    start = time.perf_counter()
+    model.learn(steps, callback=evaluation)
+    final_scores = evaluation.history[-1][2]
+    return {
+        "method": method,
+        "task": env_id,
+        "seed": seed,
+        "steps": steps,
+        "overrides": overrides or {},
+        "final_score": float(np.mean(final_scores)),
+        "final_scores": final_scores,
+        "solved": bool(env_id in CART_POLE_TASKS and min(final_scores) >= 1000),
+        "curve": [(t, score) for t, score, _ in evaluation.history],
+        "seconds": time.perf_counter() - start,
+    }
+
+
+def key(record: dict) -> tuple:
+    return (record["method"], record["task"], record["seed"], record["steps"], json.dumps(record["overrides"]))
+
+
+def load(path: Path) -> list[dict]:
+    if not path.exists():
+        return []
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def append(path: Path, record: dict) -> None:
+    # One short line per write, flushed and synced: a killed run leaves at worst a partial last line.
+    with path.open("a") as stream:
+        stream.write(json.dumps(record) + "\n")
+        stream.flush()
+        os.fsync(stream.fileno())
+
+
+def summarize(records: list[dict]) -> str:
+    groups: dict[tuple, list[dict]] = defaultdict(list)
+    for record in records:
+        groups[(record["task"], record["method"], json.dumps(record["overrides"]), record["steps"])].append(record)
+    lines = ["| task | method | overrides | steps | seeds | final score (mean ± std) | solved |", "|---" * 7 + "|"]
+    for (task, method, overrides, steps), runs in sorted(groups.items()):
+        scores = np.array([r["final_score"] for r in runs])
+        solved = f"{sum(r['solved'] for r in runs)}/{len(runs)}" if task in CART_POLE_TASKS else ""
+        lines.append(
+            f"| {task} | {method} | {overrides if overrides != '{}' else ''} | {steps} | {len(runs)} "
+            f"| {scores.mean():.3f} ± {scores.std():.3f} | {solved} |"
+        )
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--methods", nargs="+", default=["CAI", "ADHDP", "ADHDP-delayed", "TD3"], choices=METHODS)
+    parser.add_argument("--tasks", nargs="+", default=list(TASK_SETTINGS), choices=list(TASK_SETTINGS))
+    parser.add_argument("--seeds", type=int, default=10, help="seeds 0 .. N-1")
+    parser.add_argument("--first-seed", type=int, default=0)
+    parser.add_argument("--steps", type=int, default=100_000)
+    parser.add_argument("--eval-episodes", type=int, default=10)
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--set", nargs="*", default=[], help="overrides as key=json, e.g. exploration_std=0.2")
+    parser.add_argument("--out", type=Path, default=Path("results/learning.jsonl"))
+    parser.add_argument("--summary", action="store_true", help="only print the table of what --out holds")
+    args = parser.parse_args()
+
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    overrides = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.set}
+    if not args.summary:
+        done = {key(r) for r in load(args.out)}
+        todo = [
+            (method, task, seed)
+            for task in args.tasks
+            for method in args.methods
+            for seed in range(args.first_seed, args.first_seed + args.seeds)
+            if (method, task, seed, args.steps, json.dumps(overrides)) not in done
+        ]
+        print(f"{len(todo)} runs to do ({len(done)} already in {args.out})", flush=True)
+        with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+            futures = [
+                pool.submit(run_one, m, t, s, args.steps, args.eval_episodes, overrides or None) for m, t, s in todo
+            ]
+            for future in as_completed(futures):
+                record = future.result()
+                append(args.out, record)
+                print(
+                    f"{record['task']} {record['method']} seed {record['seed']}: {record['final_score']:.3f} "
+                    f"({score_unit(record['task'])}), {record['seconds']:.0f} s",
+                    flush=True,
+                )
+    print(summarize(load(args.out)))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,94 @@
+"""ADHDP's learning rule (thesis 3.4.2, eq. 3.5) and its critic's target."""
+
+import numpy as np
+import torch as th
+from helpers import feed, online_model, snapshot, tensor
+
+from sb3_contcontrol import ADHDP
+
+S = [0.1, -0.2, 0.3, 0.05]
+S_NEXT = [0.12, -0.1, 0.25, 0.0]
+A = [0.7]
+
+
+def test_actor_update_is_dq_da_times_da_dtheta():
+    model = online_model(ADHDP, learning_rate=0.02, actor_learning_rate=0.05)
+    actor_before = snapshot(model.actor)
+    feed(model, S, A, 0.2, S_NEXT)
+    model.train(1, 1)
+    # The critic is updated first; the actor then climbs the updated critic.
+    policy_action = actor_before(tensor(S))
+    action = policy_action.detach().requires_grad_(True)
+    (dq_da,) = th.autograd.grad(model.critic(tensor(S), action), action)
+    da_dtheta_times_dq_da = th.autograd.grad(policy_action, list(actor_before.parameters()), grad_outputs=dq_da)
+    for before, step, after in zip(
+        actor_before.parameters(), da_dtheta_times_dq_da, model.actor.parameters(), strict=True
+    ):
+        th.testing.assert_close(after, before + 0.05 * step)
+        assert not th.equal(after, before)
+
+
+def critic_step(model, critic_before, td_error, learning_rate):
+    q_value = critic_before(tensor(S), tensor(A))
+    grads = th.autograd.grad(q_value, list(critic_before.parameters()))
+    for before, grad, after in zip(critic_before.parameters(), grads, model.critic.parameters(), strict=True):
+        th.testing.assert_close(after, before + learning_rate * td_error * grad)
+
+
+def q(model, obs, action):
+    with th.no_grad():
+        return float(model.critic(tensor(obs), tensor(action)))
+
+
+def test_critic_target_is_r_plus_gamma_q_of_next_state_and_actor_action():
+    model = online_model(ADHDP, learning_rate=0.02, actor_update_probability=0.0)
+    critic_before = snapshot(model.critic)
+    with th.no_grad():
+        next_action = model.actor(tensor(S_NEXT)).clamp(-1, 1)
+    target = 0.2 + model.gamma * q(model, S_NEXT, next_action)
+    feed(model, S, A, 0.2, S_NEXT)
+    td_error = target - q(model, S, A)
+    model.train(1, 1)
+    critic_step(model, critic_before, td_error, 0.02)
+
+
+def store(model, terminal_info):
+    """Collect one transition through the algorithm's own storage, ending the episode as told."""
+    model._last_obs = np.asarray(S, dtype=np.float32).reshape(1, -1)
+    infos = [{"terminal_observation": np.asarray(S_NEXT, dtype=np.float32), **terminal_info}]
+    reset_obs = np.zeros((1, 4), dtype=np.float32)
+    action = np.asarray([A], dtype=np.float32)
+    model._store_transition(None, action, reset_obs, np.array([0.2]), np.array([True]), infos)
+
+
+def test_terminal_state_is_not_bootstrapped_but_truncation_is():
+    for truncated in (False, True):
+        model = online_model(ADHDP, learning_rate=0.02, actor_update_probability=0.0)
+        critic_before = snapshot(model.critic)
+        store(model, {"TimeLimit.truncated": truncated})
+        with th.no_grad():
+            next_q = q(model, S_NEXT, model.actor(tensor(S_NEXT)).clamp(-1, 1))
+        target = 0.2 + (model.gamma * next_q if truncated else 0.0)
+        td_error = target - q(model, S, A)
+        model.train(1, 1)
+        critic_step(model, critic_before, td_error, 0.02)
+
+
+def test_cai_uses_the_same_terminal_handling():
+    from sb3_contcontrol import CAI
+
+    model = online_model(CAI)
+    store(model, {"TimeLimit.truncated": True})
+    assert model._online_transition[4][0] == 0.0  # truncated: bootstrap
+    np.testing.assert_array_equal(model._online_transition[3][0], np.asarray(S_NEXT, dtype=np.float32))
+    store(model, {"TimeLimit.truncated": False})
+    assert model._online_transition[4][0] == 1.0  # terminal: no bootstrap
+
+
+def test_replay_mode_critic_target_uses_target_networks():
+    model = ADHDP("MlpPolicy", "ThesisCartPole-v0", learning_starts=0, seed=0)
+    assert model.actor_target is not None and model.critic_target is not None
+    no_targets = ADHDP("MlpPolicy", "ThesisCartPole-v0", tau=None, seed=0)
+    assert no_targets.actor_target is None and no_targets.critic_target is None
+    thesis = ADHDP("MlpPolicy", "ThesisCartPole-v0", **ADHDP.presets["thesis"])
+    assert thesis.critic_target is None and thesis.online

@@ -1,0 +1,81 @@
+"""Bad hyperparameters and unsupported spaces fail at construction, naming what is wrong."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from sb3_contcontrol import ADHDP, CAI
+
+ALGORITHMS = [CAI, ADHDP]
+
+
+class UnboundedActions(gym.Env):
+    observation_space = gym.spaces.Box(-1, 1, (2,), np.float32)
+    action_space = gym.spaces.Box(-np.inf, np.inf, (1,), np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        return np.zeros(2, dtype=np.float32), {}
+
+    def step(self, action):
+        return np.zeros(2, dtype=np.float32), 0.0, False, False, {}
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_discrete_action_space_is_refused(algorithm):
+    with pytest.raises(AssertionError, match="action spaces"):
+        algorithm("MlpPolicy", "CartPole-v1")
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_unbounded_action_space_is_refused(algorithm):
+    with pytest.raises(AssertionError, match="finite lower and upper bound"):
+        algorithm("MlpPolicy", UnboundedActions())
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"gamma": 1.5}, "gamma"),
+        ({"gamma": -0.1}, "gamma"),
+        ({"exploration_std": -0.1}, "exploration_std"),
+        ({"exploration": "boltzmann"}, "exploration"),
+        ({"exploration_initial_eps": 1.5}, "exploration_initial_eps"),
+        ({"exploration_final_eps": -0.1}, "exploration_final_eps"),
+        ({"exploration_fraction": 0.0}, "exploration_fraction"),
+        ({"actor_update_probability": 1.5}, "actor_update_probability"),
+        ({"learning_rate": -1.0}, "learning_rate"),
+        ({"actor_learning_rate": 0.0}, "actor_learning_rate"),
+        ({"tau": 0.0}, "tau"),
+        ({"tau": 2.0}, "tau"),
+        ({"policy_kwargs": {"use_target_networks": True}}, "use_target_networks"),
+        ({"policy_kwargs": {"net_arch": {"pi": [8]}}}, "net_arch"),
+    ],
+)
+def test_out_of_range_hyperparameters(algorithm, kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        algorithm("MlpPolicy", "ThesisCartPole-v0", **kwargs)
+
+
+def test_cai_variance_rate_out_of_range():
+    with pytest.raises(ValueError, match="variance_rate"):
+        CAI("MlpPolicy", "ThesisCartPole-v0", variance=True, variance_rate=0.0)
+
+
+def test_thesis_mode_refuses_dropout():
+    import torch as th
+    from stable_baselines3.common.torch_layers import FlattenExtractor
+
+    class DropoutExtractor(FlattenExtractor):
+        def __init__(self, observation_space):
+            super().__init__(observation_space)
+            self.flatten = th.nn.Sequential(th.nn.Flatten(), th.nn.Dropout(0.5))
+
+    with pytest.raises(ValueError, match="dropout"):
+        CAI(
+            "MlpPolicy",
+            "ThesisCartPole-v0",
+            **CAI.presets["thesis"],
+            policy_kwargs={"features_extractor_class": DropoutExtractor},
+        )

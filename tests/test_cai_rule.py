@@ -1,0 +1,152 @@
+"""Critic Actor Improvement's learning rule (thesis 3.4.4; CACLA and CACLA+Var, 2007)."""
+
+import math
+
+import numpy as np
+import pytest
+import torch as th
+from helpers import feed, online_model, parameters, snapshot, tensor
+from stable_baselines3.common.logger import configure
+
+from sb3_contcontrol import CAI
+
+S = [0.1, -0.2, 0.3, 0.05]
+S_NEXT = [0.12, -0.1, 0.25, 0.0]
+A = [0.7]
+
+
+def values(model, obs):
+    with th.no_grad():
+        return float(model.critic(tensor(obs)))
+
+
+def reward_for_td_error(model, td_error):
+    """The reward that makes δ = r + γ V(s') - V(s) equal ``td_error`` for the transition S, A, S_NEXT."""
+    return td_error - model.gamma * values(model, S_NEXT) + values(model, S)
+
+
+@pytest.mark.parametrize("td_error", [-0.5, 0.0])
+def test_actor_does_not_move_when_td_error_is_not_positive(td_error):
+    model = online_model(CAI)
+    actor_before = parameters(model.actor)
+    critic_before = parameters(model.critic)
+    feed(model, S, A, reward_for_td_error(model, td_error), S_NEXT)
+    model.train(1, 1)
+    for before, after in zip(actor_before, model.actor.parameters(), strict=True):
+        assert th.equal(before, after)
+    if td_error != 0.0:
+        assert any(not th.equal(b, a) for b, a in zip(critic_before, model.critic.parameters(), strict=True))
+
+
+def test_actor_moves_toward_the_taken_action_when_td_error_is_positive():
+    model = online_model(CAI, actor_learning_rate=0.05)
+    with th.no_grad():
+        distance_before = float((model.actor(tensor(S)) - tensor(A)).abs())
+    actor_before = snapshot(model.actor)
+    feed(model, S, A, reward_for_td_error(model, 0.4), S_NEXT)
+    model.train(1, 1)
+    with th.no_grad():
+        distance_after = float((model.actor(tensor(S)) - tensor(A)).abs())
+    assert distance_after < distance_before
+    # Exactly θ_A + β (a - A(s)) ∂A(s)/∂θ_A:
+    output = actor_before(tensor(S))
+    grads = th.autograd.grad(output, list(actor_before.parameters()), grad_outputs=tensor(A) - output.detach())
+    for before, grad, after in zip(actor_before.parameters(), grads, model.actor.parameters(), strict=True):
+        th.testing.assert_close(after, before + 0.05 * grad)
+
+
+def test_critic_follows_td0():
+    model = online_model(CAI, learning_rate=0.02)
+    critic_before = snapshot(model.critic)
+    reward = 0.3
+    feed(model, S, A, reward, S_NEXT)
+    delta = reward + model.gamma * values(model, S_NEXT) - values(model, S)
+    model.train(1, 1)
+    value = critic_before(tensor(S))
+    grads = th.autograd.grad(value, list(critic_before.parameters()))
+    for before, grad, after in zip(critic_before.parameters(), grads, model.critic.parameters(), strict=True):
+        th.testing.assert_close(after, before + 0.02 * delta * grad)
+
+
+def test_terminal_transition_does_not_bootstrap():
+    model = online_model(CAI, learning_rate=0.02)
+    critic_before = snapshot(model.critic)
+    feed(model, S, A, -1.0, S_NEXT, terminal=True)
+    delta = -1.0 - values(model, S)
+    model.train(1, 1)
+    grads = th.autograd.grad(critic_before(tensor(S)), list(critic_before.parameters()))
+    for before, grad, after in zip(critic_before.parameters(), grads, model.critic.parameters(), strict=True):
+        th.testing.assert_close(after, before + 0.02 * delta * grad)
+
+
+def manual_actor_steps(actor, obs, action, learning_rate, repeats):
+    for _ in range(repeats):
+        output = actor(tensor(obs))
+        grads = th.autograd.grad(output, list(actor.parameters()), grad_outputs=tensor(action) - output.detach())
+        with th.no_grad():
+            for parameter, grad in zip(actor.parameters(), grads, strict=True):
+                parameter.add_(learning_rate * grad)
+    return actor
+
+
+def test_variance_version_repeats_the_actor_update_ceil_delta_over_std_times():
+    model = online_model(CAI, variance=True, actor_learning_rate=0.05)
+    model.td_error_variance = 0.25
+    delta = 1.3
+    feed(model, S, A, reward_for_td_error(model, delta), S_NEXT)
+    actor_before = snapshot(model.actor)
+    model.train(1, 1)
+    expected_variance = 0.999 * 0.25 + 0.001 * delta**2
+    assert model.td_error_variance == pytest.approx(expected_variance, rel=1e-5)
+    repeats = math.ceil(delta / math.sqrt(expected_variance))
+    assert repeats == 3
+    expected = manual_actor_steps(snapshot(actor_before), S, A, 0.05, repeats)
+    fewer = manual_actor_steps(snapshot(actor_before), S, A, 0.05, repeats - 1)
+    for want, other, got in zip(expected.parameters(), fewer.parameters(), model.actor.parameters(), strict=True):
+        th.testing.assert_close(got, want)
+        assert not th.allclose(got, other)
+
+
+def test_variance_follows_its_update_when_delta_is_negative():
+    model = online_model(CAI, variance=True)
+    actor_before = parameters(model.actor)
+    feed(model, S, A, reward_for_td_error(model, -0.8), S_NEXT)
+    model.train(1, 1)
+    assert model.td_error_variance == pytest.approx(0.999 * 1.0 + 0.001 * 0.64, rel=1e-5)
+    assert all(th.equal(b, a) for b, a in zip(actor_before, model.actor.parameters(), strict=True))
+
+
+def test_minibatch_weights_are_the_repeat_counts():
+    model = CAI("MlpPolicy", "ThesisCartPole-v0", variance=True, variance_rate=0.5, seed=0)
+    model.td_error_variance = 1.0
+    td_error = np.array([-1.0, 0.0, 0.3, 2.5], dtype=np.float32)
+    counts = model._actor_update_counts(td_error)
+    variance = 0.5 * 1.0 + 0.5 * float(np.mean(td_error**2))
+    assert model.td_error_variance == pytest.approx(variance)
+    np.testing.assert_array_equal(counts, [0, 0, math.ceil(0.3 / variance**0.5), math.ceil(2.5 / variance**0.5)])
+    plain = CAI("MlpPolicy", "ThesisCartPole-v0", seed=0)
+    np.testing.assert_array_equal(plain._actor_update_counts(td_error), [0, 0, 1, 1])
+
+
+@pytest.mark.parametrize("reward, moves", [(-10.0, False), (10.0, True)])
+def test_replay_mode_actor_moves_only_on_positive_td_error(reward, moves):
+    """A buffer holding one transition: the minibatch is that transition, with δ of the reward's sign."""
+    model = CAI("MlpPolicy", "ThesisCartPole-v0", buffer_size=1, batch_size=4, learning_starts=0, seed=0)
+    model.set_logger(configure(None, []))
+    model.replay_buffer.add(
+        np.array([S], dtype=np.float32),
+        np.array([S_NEXT], dtype=np.float32),
+        np.array([A], dtype=np.float32),
+        np.array([reward]),
+        np.array([False]),
+        [{}],
+    )
+    with th.no_grad():
+        distance_before = float((model.actor(tensor(S)) - tensor(A)).abs())
+    actor_before = parameters(model.actor)
+    model.train(gradient_steps=1, batch_size=4)
+    changed = any(not th.equal(b, a) for b, a in zip(actor_before, model.actor.parameters(), strict=True))
+    assert changed == moves
+    if moves:
+        with th.no_grad():
+            assert float((model.actor(tensor(S)) - tensor(A)).abs()) < distance_before

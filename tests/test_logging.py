@@ -1,0 +1,44 @@
+"""What each method writes to TensorBoard besides SB3's own metrics."""
+
+import pytest
+from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates
+
+
+def logged_tags(log_dir):
+    (run,) = [p for p in log_dir.iterdir() if p.is_dir()]
+    accumulator = EventAccumulator(str(run))
+    accumulator.Reload()
+    return set(accumulator.Tags()["scalars"])
+
+
+@pytest.mark.parametrize("mode", ["thesis", "replay"])
+@pytest.mark.parametrize(
+    "algorithm, kwargs, expected",
+    [
+        (
+            CAI,
+            {"variance": True, "exploration": "epsilon_greedy"},
+            {"train/td_error_variance", "rollout/exploration_rate"},
+        ),
+        (CAI, {"exploration": "gaussian"}, {"rollout/exploration_std"}),
+        (ADHDP, {"actor_update_probability": DelayedActorUpdates()}, {"rollout/exploration_std"}),
+    ],
+)
+def test_tensorboard_metrics(tmp_path, mode, algorithm, kwargs, expected):
+    settings = {**algorithm.presets[mode], **kwargs}
+    if mode == "replay":
+        settings.update(learning_starts=20, batch_size=16)
+    model = algorithm("MlpPolicy", "ThesisCartPole-v0", tensorboard_log=str(tmp_path), seed=0, **settings)
+    model.learn(400, log_interval=1)
+    tags = logged_tags(tmp_path)
+    common = {
+        "train/td_error",
+        "train/actor_update_fraction",
+        "train/actor_update_probability",
+        "rollout/ep_len_mean",
+        "rollout/ep_rew_mean",
+    }
+    assert common | expected <= tags
+    assert (tmp_path / f"{algorithm.__name__}_1").is_dir()

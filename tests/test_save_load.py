@@ -1,0 +1,46 @@
+"""Saving and loading gives the same parameters, predictions and internal state (ε, p, TD variance)."""
+
+import numpy as np
+import pytest
+import torch as th
+from stable_baselines3.common.env_util import make_vec_env
+
+from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates
+
+CASES = [
+    (CAI, "thesis", {"variance": True, "exploration": "epsilon_greedy"}),
+    (CAI, "replay", {"variance": True, "exploration": "gaussian"}),
+    (ADHDP, "thesis", {"actor_update_probability": DelayedActorUpdates(), "exploration": "epsilon_greedy"}),
+    (ADHDP, "replay", {"actor_update_probability": DelayedActorUpdates(), "exploration": "gaussian"}),
+]
+
+
+@pytest.mark.parametrize("algorithm, mode, kwargs", CASES)
+def test_save_load_is_exact(tmp_path, algorithm, mode, kwargs):
+    settings = {**algorithm.presets[mode], **kwargs, "seed": 0, "policy_kwargs": {"net_arch": [16]}}
+    if mode == "replay":
+        settings.update(buffer_size=500, batch_size=16, learning_starts=20)
+    model = algorithm("MlpPolicy", "ThesisTracking-v0", **settings).learn(300)
+    path = tmp_path / "model.zip"
+    model.save(path)
+    loaded = algorithm.load(path, env=make_vec_env("ThesisTracking-v0", n_envs=1, seed=1))
+
+    for name, tensor in model.policy.state_dict().items():
+        assert th.equal(tensor, loaded.policy.state_dict()[name]), name
+    for attribute in ("actor", "critic"):
+        original = getattr(model, attribute).optimizer.state_dict()["state"]
+        restored = getattr(loaded, attribute).optimizer.state_dict()["state"]
+        assert original.keys() == restored.keys()
+    observations = np.random.default_rng(0).uniform(-1, 1, size=(20, 4)).astype(np.float32)
+    np.testing.assert_array_equal(
+        model.predict(observations, deterministic=True)[0], loaded.predict(observations, deterministic=True)[0]
+    )
+    assert loaded.exploration_rate == model.exploration_rate
+    assert loaded.actor_update_schedule(0.3) == model.actor_update_schedule(0.3)
+    assert loaded.exploration_schedule(0.3) == model.exploration_schedule(0.3)
+    assert loaded._current_progress_remaining == model._current_progress_remaining
+    if algorithm is CAI:
+        assert loaded.td_error_variance == model.td_error_variance != 1.0
+    # The loaded model keeps learning, and the aliases point at the loaded networks.
+    assert loaded.actor is loaded.policy.actor and loaded.critic is loaded.policy.critic
+    loaded.learn(50, reset_num_timesteps=False)

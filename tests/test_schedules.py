@@ -1,0 +1,90 @@
+"""The thesis's exponential schedules: ε(t) = 0.01^(t/T) and the actor update probability 1 - p(t)."""
+
+import pytest
+
+from sb3_contcontrol import CAI, DelayedActorUpdates, ExponentialSchedule
+
+
+def test_exponential_schedule_start_middle_end():
+    schedule = ExponentialSchedule(1.0, 0.01)
+    assert schedule(1.0) == pytest.approx(1.0)
+    assert schedule(0.5) == pytest.approx(0.1)
+    assert schedule(0.0) == pytest.approx(0.01)
+    assert schedule(0.75) == pytest.approx(0.01**0.25)
+
+
+def test_exponential_schedule_end_fraction():
+    schedule = ExponentialSchedule(1.0, 0.01, end_fraction=0.5)
+    assert schedule(0.75) == pytest.approx(0.1)
+    assert schedule(0.5) == pytest.approx(0.01)
+    assert schedule(0.1) == pytest.approx(0.01)
+
+
+def test_delayed_actor_updates_probability():
+    schedule = DelayedActorUpdates()
+    assert schedule(1.0) == pytest.approx(0.0)
+    assert schedule(0.5) == pytest.approx(0.9)
+    assert schedule(0.0) == pytest.approx(0.99)
+
+
+def test_epsilon_follows_the_schedule_during_learn():
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class Record(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.rates = {}
+
+        def _on_step(self):
+            self.rates[self.num_timesteps] = self.model.exploration_rate
+            return True
+
+    recorder = Record()
+    model = CAI("MlpPolicy", "ThesisTracking-v0", **CAI.presets["thesis"], exploration="epsilon_greedy", seed=0)
+    model.learn(1000, callback=recorder)
+    # The callback runs before _on_step updates ε, so at step t it sees ε of step t - 1.
+    assert recorder.rates[1] == pytest.approx(1.0)
+    assert recorder.rates[501] == pytest.approx(0.1)
+    assert model.exploration_rate == pytest.approx(0.01)
+
+
+def test_actor_update_probability_follows_the_schedule_during_learn():
+    model = CAI(
+        "MlpPolicy",
+        "ThesisTracking-v0",
+        **CAI.presets["thesis"],
+        actor_update_probability=DelayedActorUpdates(),
+        seed=0,
+    )
+    model.learn(400)
+    assert model.actor_update_schedule(model._current_progress_remaining) == pytest.approx(0.99)
+
+
+def test_delayed_updates_update_the_actor_rarely_early_and_often_late():
+    model = CAI("MlpPolicy", "ThesisTracking-v0", **CAI.presets["thesis"], seed=0)
+    model.actor_update_schedule = DelayedActorUpdates()
+    model.set_logger(__import__("stable_baselines3.common.logger", fromlist=["configure"]).configure(None, []))
+    model._current_progress_remaining = 0.95
+    early = sum(model._draw_actor_update() for _ in range(2000)) / 2000
+    model._current_progress_remaining = 0.05
+    late = sum(model._draw_actor_update() for _ in range(2000)) / 2000
+    assert early == pytest.approx(1 - 0.01**0.05, abs=0.04)
+    assert late == pytest.approx(1 - 0.01**0.95, abs=0.02)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"start": 0.0, "end": 0.01}, "start"),
+        ({"start": 1.0, "end": -0.1}, "end"),
+        ({"start": 1.0, "end": 0.01, "end_fraction": 0.0}, "end_fraction"),
+    ],
+)
+def test_exponential_schedule_rejects_bad_values(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        ExponentialSchedule(**kwargs)
+
+
+def test_delayed_actor_updates_rejects_bad_values():
+    with pytest.raises(ValueError, match="final_skip"):
+        DelayedActorUpdates(final_skip=1.5)
