@@ -32,8 +32,11 @@ TASK_SETTINGS: dict[str, dict[str, Any]] = {
 METHODS = ("CAI", "CAI-var", "ADHDP", "ADHDP-delayed", "TD3", "DDPG")
 
 
-def build_model(method: str, env_id: str, seed: int, overrides: dict[str, Any] | None = None) -> Any:
+def build_model(
+    method: str, env_id: str, seed: int, overrides: dict[str, Any] | None = None, env_kwargs: dict | None = None
+) -> Any:
     """The model of ``method`` for ``env_id``: the thesis methods in thesis mode, SB3's baselines as usual."""
+    import gymnasium as gym
     import torch as th
     from stable_baselines3 import DDPG, TD3
     from stable_baselines3.common.noise import NormalActionNoise
@@ -42,13 +45,12 @@ def build_model(method: str, env_id: str, seed: int, overrides: dict[str, Any] |
 
     settings = {**TASK_SETTINGS.get(env_id, TASK_SETTINGS["ThesisTracking-v0"]), **(overrides or {})}
     net_arch = settings.pop("net_arch")
+    env = gym.make(env_id, **(env_kwargs or {}))
     if method in ("TD3", "DDPG"):
-        import gymnasium as gym
-
-        action_dim = gym.make(env_id).action_space.shape[0]
+        action_dim = env.action_space.shape[0]
         noise = NormalActionNoise(np.zeros(action_dim), 0.1 * np.ones(action_dim))
         algorithm = TD3 if method == "TD3" else DDPG
-        return algorithm("MlpPolicy", env_id, gamma=settings["gamma"], action_noise=noise, seed=seed)
+        return algorithm("MlpPolicy", env, gamma=settings["gamma"], action_noise=noise, seed=seed)
     algorithm = {"CAI": CAI, "CAI-var": CAI, "ADHDP": ADHDP, "ADHDP-delayed": ADHDP}[method]
     kwargs = {**algorithm.presets["thesis"], **settings}
     if method == "CAI-var":
@@ -56,15 +58,26 @@ def build_model(method: str, env_id: str, seed: int, overrides: dict[str, Any] |
     if method == "ADHDP-delayed":
         kwargs["actor_update_probability"] = DelayedActorUpdates()
     kwargs["policy_kwargs"] = {"net_arch": net_arch, "activation_fn": th.nn.Tanh}
-    return algorithm("MlpPolicy", env_id, seed=seed, **kwargs)
+    return algorithm("MlpPolicy", env, seed=seed, **kwargs)
 
 
-def run_one(method: str, env_id: str, seed: int, steps: int, eval_episodes: int, overrides: dict | None = None) -> dict:
-    """Train and score one run; returns its record (final score, learning curve, wall time)."""
+def run_one(
+    method: str,
+    env_id: str,
+    seed: int,
+    steps: int,
+    eval_episodes: int,
+    overrides: dict | None = None,
+    env_kwargs: dict | None = None,
+) -> dict:
+    """Train and score one run; returns its record (final score, learning curve, wall time).
+
+    ``env_kwargs`` change the training env only; evaluation scores the default task.
+    """
     import torch as th
 
     th.set_num_threads(1)
-    model = build_model(method, env_id, seed, overrides)
+    model = build_model(method, env_id, seed, overrides, env_kwargs)
     evaluation = PeriodicEvaluation(env_id, eval_every=max(steps // 10, 1), n_episodes=eval_episodes)
     start = time.perf_counter()
     model.learn(steps, callback=evaluation)
@@ -74,7 +87,7 @@ def run_one(method: str, env_id: str, seed: int, steps: int, eval_episodes: int,
         "task": env_id,
         "seed": seed,
         "steps": steps,
-        "overrides": overrides or {},
+        "overrides": {**(overrides or {}), **({"env": env_kwargs} if env_kwargs else {})},
         "final_score": float(np.mean(final_scores)),
         "final_scores": final_scores,
         "solved": bool(env_id in CART_POLE_TASKS and min(final_scores) >= 1000),
@@ -126,12 +139,17 @@ def main() -> None:
     parser.add_argument("--eval-episodes", type=int, default=10)
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--set", nargs="*", default=[], help="overrides as key=json, e.g. exploration_std=0.2")
+    parser.add_argument(
+        "--env-kwargs", nargs="*", default=[], help="training env keywords, e.g. reward_mode='\"survival\"'"
+    )
     parser.add_argument("--out", type=Path, default=Path("results/learning.jsonl"))
     parser.add_argument("--summary", action="store_true", help="only print the table of what --out holds")
     args = parser.parse_args()
 
     args.out.parent.mkdir(parents=True, exist_ok=True)
     overrides = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.set}
+    env_kwargs = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.env_kwargs}
+    recorded = {**overrides, **({"env": env_kwargs} if env_kwargs else {})}
     if not args.summary:
         done = {key(r) for r in load(args.out)}
         todo = [
@@ -139,12 +157,13 @@ def main() -> None:
             for task in args.tasks
             for method in args.methods
             for seed in range(args.first_seed, args.first_seed + args.seeds)
-            if (method, task, seed, args.steps, json.dumps(overrides)) not in done
+            if (method, task, seed, args.steps, json.dumps(recorded)) not in done
         ]
         print(f"{len(todo)} runs to do ({len(done)} already in {args.out})", flush=True)
         with ProcessPoolExecutor(max_workers=args.jobs) as pool:
             futures = [
-                pool.submit(run_one, m, t, s, args.steps, args.eval_episodes, overrides or None) for m, t, s in todo
+                pool.submit(run_one, m, t, s, args.steps, args.eval_episodes, overrides or None, env_kwargs or None)
+                for m, t, s in todo
             ]
             for future in as_completed(futures):
                 record = future.result()

@@ -4,10 +4,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 import torch as th
-from stable_baselines3.common.buffers import ReplayBuffer
-from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.policies import BasePolicy
-from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from stable_baselines3.common.utils import polyak_update
 from torch.nn import functional as F
 
@@ -30,8 +27,8 @@ class ADHDP(ThesisOffPolicyAlgorithm):
     Its remedy, the *delayed* version, updates the actor with a probability that grows over the
     run: ``ADHDP(..., actor_update_probability=DelayedActorUpdates())``.
 
-    Takes every keyword of :class:`~sb3_contcontrol.common.off_policy.ThesisOffPolicyAlgorithm`;
-    the ones below have ADHDP's defaults. Presets: ``ADHDP("MlpPolicy", env, **ADHDP.presets["thesis"])``
+    Its constructor is :class:`~sb3_contcontrol.common.off_policy.ThesisOffPolicyAlgorithm`'s,
+    with the defaults below. Presets: ``ADHDP("MlpPolicy", env, **ADHDP.presets["thesis"])``
     or ``["replay"]``.
 
     :param policy: the policy model to use (``"MlpPolicy"``)
@@ -46,8 +43,10 @@ class ADHDP(ThesisOffPolicyAlgorithm):
     :param gamma: the discount factor
     :param train_freq: update the model every ``train_freq`` steps (replay mode)
     :param gradient_steps: gradient steps after each rollout (replay mode)
-    :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``exploration``,
-        ``exploration_std``, ``actor_update_probability``, ``tensorboard_log``, ``seed``, ...)
+    :param exploration: ``"gaussian"`` (σ = ``exploration_std``), ``"epsilon_greedy"`` or None
+    :param actor_update_probability: chance that an update moves the actor, or a schedule
+        (``DelayedActorUpdates()`` for the delayed version)
+    :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``tensorboard_log``, ``seed``, ...)
     """
 
     policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": MlpPolicy}
@@ -56,46 +55,6 @@ class ADHDP(ThesisOffPolicyAlgorithm):
         "replay": {**REPLAY_MODE, "learning_rate": 1e-3},
     }
     policy: ADHDPPolicy
-
-    def __init__(
-        self,
-        policy: str | type[ADHDPPolicy],
-        env: GymEnv | str,
-        learning_rate: float | Schedule = 1e-3,
-        actor_learning_rate: float | Schedule | None = None,
-        online: bool = False,
-        buffer_size: int = 1_000_000,
-        learning_starts: int = 100,
-        batch_size: int = 256,
-        tau: float | None = 0.005,
-        gamma: float = 0.99,
-        train_freq: int | tuple[int, str] = 1,
-        gradient_steps: int = 1,
-        action_noise: ActionNoise | None = None,
-        replay_buffer_class: type[ReplayBuffer] | None = None,
-        replay_buffer_kwargs: dict[str, Any] | None = None,
-        _init_setup_model: bool = True,
-        **kwargs: Any,
-    ) -> None:
-        super().__init__(
-            policy,
-            env,
-            learning_rate,
-            actor_learning_rate=actor_learning_rate,
-            online=online,
-            buffer_size=buffer_size,
-            learning_starts=learning_starts,
-            batch_size=batch_size,
-            tau=tau,
-            gamma=gamma,
-            train_freq=train_freq,
-            gradient_steps=gradient_steps,
-            action_noise=action_noise,
-            replay_buffer_class=replay_buffer_class,
-            replay_buffer_kwargs=replay_buffer_kwargs,
-            _init_setup_model=_init_setup_model,
-            **kwargs,
-        )
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> None:
         if self.online:

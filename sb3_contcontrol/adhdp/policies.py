@@ -11,20 +11,9 @@ class ADHDPPolicy(ActorCriticPolicy):
     Takes the keywords of :class:`sb3_contcontrol.common.policies.ActorCriticPolicy`.
     """
 
+    critic_class = ActionValueCritic
     critic_key = "qf"
     actor_has_target = True
-
-    def _make_critic(self) -> ActionValueCritic:
-        features_extractor = self.make_features_extractor()
-        return ActionValueCritic(
-            self.observation_space,
-            self.action_space,
-            net_arch=self.critic_net_arch,
-            features_extractor=features_extractor,
-            features_dim=features_extractor.features_dim,
-            activation_fn=self.activation_fn,
-            normalize_images=self.normalize_images,
-        ).to(self.device)
 
 
 MlpPolicy = ADHDPPolicy

@@ -10,20 +10,9 @@ class CAIPolicy(ActorCriticPolicy):
     Takes the keywords of :class:`sb3_contcontrol.common.policies.ActorCriticPolicy`.
     """
 
+    critic_class = StateValueCritic
     critic_key = "vf"
     actor_has_target = False
-
-    def _make_critic(self) -> StateValueCritic:
-        features_extractor = self.make_features_extractor()
-        return StateValueCritic(
-            self.observation_space,
-            self.action_space,
-            net_arch=self.critic_net_arch,
-            features_extractor=features_extractor,
-            features_dim=features_extractor.features_dim,
-            activation_fn=self.activation_fn,
-            normalize_images=self.normalize_images,
-        ).to(self.device)
 
 
 MlpPolicy = CAIPolicy

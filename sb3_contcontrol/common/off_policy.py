@@ -88,7 +88,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         self,
         policy: str | type[ActorCriticPolicy],
         env: GymEnv | str,
-        learning_rate: float | Schedule,
+        learning_rate: float | Schedule = 1e-3,
         actor_learning_rate: float | Schedule | None = None,
         online: bool = False,
         buffer_size: int = 1_000_000,

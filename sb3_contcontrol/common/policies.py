@@ -90,42 +90,8 @@ class Actor(BasePolicy):
         return self(observation).clamp(-1.0, 1.0)
 
 
-class StateValueCritic(BaseModel):
-    """V(s): the state-value critic of Critic Actor Improvement, learnt by TD(0) (eq. 3.4).
-
-    :param observation_space: the observation space
-    :param action_space: the action space (unused by the network; kept for SB3's BaseModel)
-    :param net_arch: hidden layer sizes
-    :param features_extractor: the network that turns observations into features
-    :param features_dim: number of features
-    :param activation_fn: activation after each hidden layer
-    :param normalize_images: whether to divide image observations by 255
-    """
-
-    def __init__(
-        self,
-        observation_space: spaces.Space,
-        action_space: spaces.Space,
-        net_arch: list[int],
-        features_extractor: BaseFeaturesExtractor,
-        features_dim: int,
-        activation_fn: type[nn.Module] = nn.Tanh,
-        normalize_images: bool = True,
-    ) -> None:
-        super().__init__(
-            observation_space,
-            action_space,
-            features_extractor=features_extractor,
-            normalize_images=normalize_images,
-        )
-        self.value_net = MLP(*create_mlp(features_dim, 1, net_arch, activation_fn))
-
-    def forward(self, obs: th.Tensor) -> th.Tensor:
-        return self.value_net(self.extract_features(obs, self.features_extractor))
-
-
-class ActionValueCritic(BaseModel):
-    """Q(s, a): an action-value critic on the concatenation of state features and the action.
+class Critic(BaseModel):
+    """An MLP critic: V(s) by default, Q(s, a) in the subclass that also takes the action.
 
     :param observation_space: the observation space
     :param action_space: the (Box) action space
@@ -135,6 +101,8 @@ class ActionValueCritic(BaseModel):
     :param activation_fn: activation after each hidden layer
     :param normalize_images: whether to divide image observations by 255
     """
+
+    takes_action = False
 
     def __init__(
         self,
@@ -152,12 +120,25 @@ class ActionValueCritic(BaseModel):
             features_extractor=features_extractor,
             normalize_images=normalize_images,
         )
-        action_dim = int(action_space.shape[0])
-        self.q_net = MLP(*create_mlp(features_dim + action_dim, 1, net_arch, activation_fn))
+        input_dim = features_dim + (int(action_space.shape[0]) if self.takes_action else 0)
+        self.value_net = MLP(*create_mlp(input_dim, 1, net_arch, activation_fn))
+
+
+class StateValueCritic(Critic):
+    """V(s): the state-value critic of Critic Actor Improvement, learnt by TD(0) (eq. 3.4)."""
+
+    def forward(self, obs: th.Tensor) -> th.Tensor:
+        return self.value_net(self.extract_features(obs, self.features_extractor))
+
+
+class ActionValueCritic(Critic):
+    """Q(s, a): an action-value critic on the concatenation of the state's features and the action."""
+
+    takes_action = True
 
     def forward(self, obs: th.Tensor, actions: th.Tensor) -> th.Tensor:
         features = self.extract_features(obs, self.features_extractor)
-        return self.q_net(th.cat((features, actions), dim=1))
+        return self.value_net(th.cat((features, actions), dim=1))
 
 
 def split_net_arch(net_arch: list[int] | dict[str, list[int]] | None, critic_key: str) -> tuple[list[int], list[int]]:
@@ -175,7 +156,8 @@ def split_net_arch(net_arch: list[int] | dict[str, list[int]] | None, critic_key
 class ActorCriticPolicy(BasePolicy):
     """An actor A(s), a critic, their optimizers and, with ``use_target_networks``, target copies.
 
-    Subclasses say which critic (``_make_critic``) and whether the actor has a target copy.
+    Subclasses say which critic (``critic_class``, and the ``net_arch`` key ``critic_key`` of its
+    hidden sizes) and whether the actor has a target copy (``actor_has_target``).
     The greedy action is the actor's output clipped to [-1, 1].
 
     :param observation_space: the observation space
@@ -192,6 +174,7 @@ class ActorCriticPolicy(BasePolicy):
     :param optimizer_kwargs: keyword arguments for the optimizer
     """
 
+    critic_class: type[Critic] = StateValueCritic
     critic_key = "vf"
     actor_has_target = False
 
@@ -226,7 +209,7 @@ class ActorCriticPolicy(BasePolicy):
         self.actor_output_activation = actor_output_activation
         self.use_target_networks = use_target_networks
         self.actor_target: Actor | None = None
-        self.critic_target: nn.Module | None = None
+        self.critic_target: Critic | None = None
         self._build(lr_schedule)
 
     def _build(self, lr_schedule: Schedule) -> None:
@@ -258,8 +241,17 @@ class ActorCriticPolicy(BasePolicy):
             normalize_images=self.normalize_images,
         ).to(self.device)
 
-    def _make_critic(self) -> nn.Module:
-        raise NotImplementedError
+    def _make_critic(self) -> Critic:
+        features_extractor = self.make_features_extractor()
+        return self.critic_class(
+            self.observation_space,
+            self.action_space,
+            net_arch=self.critic_net_arch,
+            features_extractor=features_extractor,
+            features_dim=features_extractor.features_dim,
+            activation_fn=self.activation_fn,
+            normalize_images=self.normalize_images,
+        ).to(self.device)
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
         data = super()._get_constructor_parameters()
