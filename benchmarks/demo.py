@@ -1,9 +1,18 @@
-"""The main job (``make demo``): the reference controllers' scores on the three thesis tasks."""
+"""The main job (``make demo``): reference controllers, then CAI learning two thesis tasks.
+
+Prints the reference controllers' scores on the three tasks, then trains CAI in thesis mode
+(online SGD, Gaussian exploration) on ThesisTracking-v0 and on ThesisCartPole-v0, and scores
+its greedy policy on the same evaluation episodes. The cart pole is trained with
+``reward_mode="survival"`` (+1 a step), with which CAI learns it reliably; see README.md for
+the spec's default failure signal. Takes about three minutes on two cores.
+"""
 
 import argparse
+import time
 
 import numpy as np
 
+from benchmarks.learning import run_one
 from benchmarks.scoring import THESIS_TASKS, evaluate, reference_policies, score_unit
 
 
@@ -16,11 +25,26 @@ def print_reference_scores(n_episodes: int) -> None:
             print(f"  {name:<16} {np.mean(scores):9.3f} ± {np.std(scores):.3f}")
 
 
+def print_cai_learning(steps: int, n_episodes: int) -> None:
+    print(f"\nCAI, thesis mode, {steps} steps, seed 0; greedy policy on {n_episodes} evaluation episodes")
+    runs = [("ThesisTracking-v0", None), ("ThesisCartPole-v0", {"reward_mode": "survival"})]
+    for env_id, env_kwargs in runs:
+        start = time.perf_counter()
+        record = run_one("CAI", env_id, 0, steps, n_episodes, env_kwargs=env_kwargs)
+        curve = ", ".join(f"{score:.2f}" for _, score in record["curve"])
+        trained_on = f" (trained with {env_kwargs})" if env_kwargs else ""
+        print(f"\n{env_id}{trained_on}: {score_unit(env_id)}")
+        print(f"  learning curve   {curve}")
+        print(f"  final            {record['final_score']:9.3f}  ({time.perf_counter() - start:.0f} s)")
+
+
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--episodes", type=int, default=10, help="evaluation episodes per controller")
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--episodes", type=int, default=10, help="evaluation episodes per score")
+    parser.add_argument("--steps", type=int, default=60_000, help="training steps of each CAI run")
     args = parser.parse_args()
     print_reference_scores(args.episodes)
+    print_cai_learning(args.steps, args.episodes)
 
 
 if __name__ == "__main__":

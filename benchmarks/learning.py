@@ -24,12 +24,21 @@ from benchmarks.scoring import CART_POLE_TASKS, PeriodicEvaluation, score_unit
 
 # Thesis-mode hyperparameters per task, tuned on seeds outside the benchmark's (see README).
 TASK_SETTINGS: dict[str, dict[str, Any]] = {
-    "ThesisCartPole-v0": {"gamma": 0.99, "exploration_std": 0.3, "learning_rate": 1e-3, "net_arch": [64]},
-    "ThesisTracking-v0": {"gamma": 0.9, "exploration_std": 0.1, "learning_rate": 1e-2, "net_arch": [64]},
-    "ThesisTrackingObstacle-v0": {"gamma": 0.9, "exploration_std": 0.1, "learning_rate": 1e-2, "net_arch": [64]},
+    "ThesisCartPole-v0": {"gamma": 0.99, "exploration_std": 0.3, "learning_rate": 0.01, "net_arch": [64]},
+    "ThesisTracking-v0": {"gamma": 0.95, "exploration_std": 0.1, "learning_rate": 0.01, "net_arch": [64]},
+    "ThesisTrackingObstacle-v0": {"gamma": 0.95, "exploration_std": 0.1, "learning_rate": 0.01, "net_arch": [64]},
 }
 
 METHODS = ("CAI", "CAI-var", "ADHDP", "ADHDP-delayed", "TD3", "DDPG")
+
+
+def parse_schedule(value: Any) -> Any:
+    """rl-zoo3's notation: ``"lin_0.01"`` is a rate decaying linearly from 0.01 to 0 over the run."""
+    from stable_baselines3.common.utils import LinearSchedule
+
+    if isinstance(value, str) and value.startswith("lin_"):
+        return LinearSchedule(float(value[4:]), 0.0, 1.0)
+    return value
 
 
 def build_model(
@@ -53,6 +62,9 @@ def build_model(
         return algorithm("MlpPolicy", env, gamma=settings["gamma"], action_noise=noise, seed=seed)
     algorithm = {"CAI": CAI, "CAI-var": CAI, "ADHDP": ADHDP, "ADHDP-delayed": ADHDP}[method]
     kwargs = {**algorithm.presets["thesis"], **settings}
+    for name in ("learning_rate", "actor_learning_rate"):
+        if name in kwargs:
+            kwargs[name] = parse_schedule(kwargs[name])
     if method == "CAI-var":
         kwargs["variance"] = True
     if method == "ADHDP-delayed":

@@ -1,0 +1,47 @@
+"""The benchmark scripts run end to end on a tiny budget, and the learning benchmark resumes."""
+
+import json
+import sys
+
+import pytest
+
+from benchmarks import learning
+from benchmarks.scoring import evaluate, reference_policies
+
+
+def test_run_one_records_a_learning_curve():
+    record = learning.run_one("CAI", "ThesisTracking-v0", seed=0, steps=300, eval_episodes=1)
+    assert record["steps"] == 300 and record["curve"][-1][0] == 300
+    assert len(record["curve"]) == 10
+    assert -10 < record["final_score"] < 0
+
+
+def test_cart_pole_survival_training_is_scored_in_balanced_steps():
+    record = learning.run_one("ADHDP-delayed", "ThesisCartPole-v0", 0, 200, 1, env_kwargs={"reward_mode": "survival"})
+    assert record["overrides"] == {"env": {"reward_mode": "survival"}}
+    assert 0 <= record["final_score"] <= 1000
+    assert record["solved"] == (record["final_score"] >= 1000)
+
+
+def test_learning_main_skips_finished_runs(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "runs.jsonl"
+    argv = ["learning", "--methods", "CAI", "--tasks", "ThesisTracking-v0", "--seeds", "2", "--steps", "200"]
+    argv += ["--eval-episodes", "1", "--jobs", "1", "--out", str(out)]
+    monkeypatch.setattr(sys, "argv", argv)
+    learning.main()
+    assert len(out.read_text().splitlines()) == 2
+    learning.main()
+    assert "0 runs to do (2 already" in capsys.readouterr().out
+    assert len(out.read_text().splitlines()) == 2
+    assert {json.loads(line)["seed"] for line in out.read_text().splitlines()} == {0, 1}
+
+
+def test_learning_schedule_notation():
+    schedule = learning.parse_schedule("lin_0.01")
+    assert schedule(1.0) == pytest.approx(0.01) and schedule(0.0) == pytest.approx(0.0)
+    assert learning.parse_schedule(0.5) == 0.5
+
+
+def test_reference_scores_are_those_of_the_controllers():
+    greedy = reference_policies("ThesisTracking-v0")["greedy pursuit"]
+    assert evaluate(greedy, "ThesisTracking-v0", n_episodes=2).mean() > -0.5
