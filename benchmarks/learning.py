@@ -127,16 +127,22 @@ def append(path: Path, record: dict) -> None:
 
 
 def summarize(records: list[dict]) -> str:
+    """Markdown table: per task, method and settings, the final score and the best evaluation of each run."""
     groups: dict[tuple, list[dict]] = defaultdict(list)
     for record in records:
         groups[(record["task"], record["method"], json.dumps(record["overrides"]), record["steps"])].append(record)
-    lines = ["| task | method | overrides | steps | seeds | final score (mean ± std) | solved |", "|---" * 7 + "|"]
+    lines = [
+        "| task | method | settings | steps | seeds | final score (mean ± std) | best evaluation (mean) "
+        "| solved at the end |",
+        "|---" * 8 + "|",
+    ]
     for (task, method, overrides, steps), runs in sorted(groups.items()):
         scores = np.array([r["final_score"] for r in runs])
+        best = np.mean([max(score for _, score in r["curve"]) for r in runs])
         solved = f"{sum(r['solved'] for r in runs)}/{len(runs)}" if task in CART_POLE_TASKS else ""
         lines.append(
             f"| {task} | {method} | {overrides if overrides != '{}' else ''} | {steps} | {len(runs)} "
-            f"| {scores.mean():.3f} ± {scores.std():.3f} | {solved} |"
+            f"| {scores.mean():.3f} ± {scores.std():.3f} | {best:.3f} | {solved} |"
         )
     return "\n".join(lines)
 
