@@ -4,7 +4,7 @@ Prints the reference controllers' scores on the three tasks, then trains CAI in 
 (online SGD, Gaussian exploration) on ThesisTracking-v0 and on ThesisCartPole-v0, and scores
 its greedy policy on the same evaluation episodes. The cart pole is trained with
 ``reward_mode="survival"`` (+1 a step), with which CAI learns it reliably; see README.md for
-the spec's default failure signal. Takes about three minutes on two cores.
+the spec's default failure signal. Takes about a minute on two cores.
 """
 
 import argparse
