@@ -87,7 +87,7 @@ class ADHDP(ThesisOffPolicyAlgorithm):
                 actor_loss.backward()
                 self.actor.optimizer.step()
                 actor_losses.append(actor_loss.item())
-            if self.use_target_networks:
+            if self.critic_target is not None and self.actor_target is not None:
                 polyak_update(self._critic_params, self.critic_target.parameters(), self.tau)
                 polyak_update(self._actor_params, self.actor_target.parameters(), self.tau)
             critic_losses.append(critic_loss.item())

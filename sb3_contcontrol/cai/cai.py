@@ -179,7 +179,8 @@ class CAI(ThesisOffPolicyAlgorithm):
         values, next_values = both_values[:n], both_values[n:].detach()
         # δ = r + γ (1 - done) V(s') - V(s)
         td_error = rewards + bootstrap * next_values - values.detach()
-        counts = self._actor_update_counts(td_error.numpy(force=True).ravel())
+        td_values = td_error.numpy(force=True).ravel()
+        counts = self._actor_update_counts(td_values)
         repeats = int(counts.max())
         update_actor = repeats > 0 and self._draw_actor_update()
         if not update_actor:
@@ -206,7 +207,7 @@ class CAI(ThesisOffPolicyAlgorithm):
             else:
                 directions = th.autograd.grad(policy_actions, self._actor_params, grad_outputs=actor_direction)
                 self._sgd_step(self._actor_params, directions, actor_lr)
-        self._record_td_statistics(float(td_error.mean()), float(np.mean(counts > 0)) if update_actor else 0.0, True)
+        self._record_td_statistics(float(td_values.mean()), float(np.mean(counts > 0)) if update_actor else 0.0, True)
 
     def _record_td_statistics(self, td_error: float, updated_fraction: float, mean: bool = False) -> None:
         """Log δ's mean, the fraction of samples that moved the actor and, with variance, var."""

@@ -174,7 +174,6 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         )
         # SB3 has already refused non-Box and unbounded action spaces, with its own messages.
         self.online = online
-        self.use_target_networks = not online and tau is not None
         self.actor_learning_rate = actor_learning_rate
         self.exploration = exploration
         self.exploration_std = float(exploration_std)
