@@ -22,11 +22,12 @@ import numpy as np
 
 from benchmarks.scoring import CART_POLE_TASKS, PeriodicEvaluation, score_unit
 
-# Thesis-mode hyperparameters per task, tuned on seeds outside the benchmark's (see README).
+# Thesis-mode hyperparameters per task, tuned for CAI on seeds 100 and 101, outside the benchmark's (see README).
+# "lin_X" is a learning rate decaying linearly from X to 0 over the run (rl-zoo3's notation).
 TASK_SETTINGS: dict[str, dict[str, Any]] = {
     "ThesisCartPole-v0": {"gamma": 0.99, "exploration_std": 0.3, "learning_rate": 0.01, "net_arch": [64]},
-    "ThesisTracking-v0": {"gamma": 0.95, "exploration_std": 0.1, "learning_rate": 0.01, "net_arch": [64]},
-    "ThesisTrackingObstacle-v0": {"gamma": 0.95, "exploration_std": 0.1, "learning_rate": 0.01, "net_arch": [64]},
+    "ThesisTracking-v0": {"gamma": 0.95, "exploration_std": 0.1, "learning_rate": "lin_0.02", "net_arch": [64]},
+    "ThesisTrackingObstacle-v0": {"gamma": 0.95, "exploration_std": 0.1, "learning_rate": "lin_0.02", "net_arch": [64]},
 }
 
 METHODS = ("CAI", "CAI-var", "ADHDP", "ADHDP-delayed", "TD3", "DDPG")
@@ -52,7 +53,7 @@ def build_model(
 
     from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates
 
-    settings = {**TASK_SETTINGS.get(env_id, TASK_SETTINGS["ThesisTracking-v0"]), **(overrides or {})}
+    settings = effective_settings(env_id, overrides)
     net_arch = settings.pop("net_arch")
     env = gym.make(env_id, **(env_kwargs or {}))
     if method in ("TD3", "DDPG"):
@@ -100,6 +101,7 @@ def run_one(
         "seed": seed,
         "steps": steps,
         "overrides": {**(overrides or {}), **({"env": env_kwargs} if env_kwargs else {})},
+        "settings": effective_settings(env_id, overrides),
         "final_score": float(np.mean(final_scores)),
         "final_scores": final_scores,
         "solved": bool(env_id in CART_POLE_TASKS and min(final_scores) >= 1000),
@@ -108,8 +110,22 @@ def run_one(
     }
 
 
+def effective_settings(env_id: str, overrides: dict | None) -> dict[str, Any]:
+    """The task's settings with the command's overrides: what a run actually used."""
+    return {**TASK_SETTINGS.get(env_id, TASK_SETTINGS["ThesisTracking-v0"]), **(overrides or {})}
+
+
 def key(record: dict) -> tuple:
-    return (record["method"], record["task"], record["seed"], record["steps"], json.dumps(record["overrides"]))
+    """A run's identity: a run is redone when any of these differ (older records lack ``settings``)."""
+    settings = json.dumps(record.get("settings"), sort_keys=True)
+    return (
+        record["method"],
+        record["task"],
+        record["seed"],
+        record["steps"],
+        json.dumps(record["overrides"]),
+        settings,
+    )
 
 
 def load(path: Path) -> list[dict]:
@@ -175,7 +191,15 @@ def main() -> None:
             for task in args.tasks
             for method in args.methods
             for seed in range(args.first_seed, args.first_seed + args.seeds)
-            if (method, task, seed, args.steps, json.dumps(recorded)) not in done
+            if (
+                method,
+                task,
+                seed,
+                args.steps,
+                json.dumps(recorded),
+                json.dumps(effective_settings(task, overrides), sort_keys=True),
+            )
+            not in done
         ]
         print(f"{len(todo)} runs to do ({len(done)} already in {args.out})", flush=True)
         with ProcessPoolExecutor(max_workers=args.jobs) as pool:
