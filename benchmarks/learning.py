@@ -26,8 +26,8 @@ from benchmarks.scoring import CART_POLE_TASKS, PeriodicEvaluation, score_unit
 # "lin_X" is a learning rate decaying linearly from X to 0 over the run (rl-zoo3's notation).
 TASK_SETTINGS: dict[str, dict[str, Any]] = {
     "ThesisCartPole-v0": {"gamma": 0.99, "exploration_std": 0.3, "learning_rate": 0.01, "net_arch": [64]},
-    "ThesisTracking-v0": {"gamma": 0.95, "exploration_std": 0.1, "learning_rate": "lin_0.02", "net_arch": [64]},
-    "ThesisTrackingObstacle-v0": {"gamma": 0.95, "exploration_std": 0.1, "learning_rate": "lin_0.02", "net_arch": [64]},
+    "ThesisTracking-v0": {"gamma": 0.95, "exploration_std": 0.1, "learning_rate": "lin_0.03", "net_arch": [64]},
+    "ThesisTrackingObstacle-v0": {"gamma": 0.95, "exploration_std": 0.1, "learning_rate": "lin_0.03", "net_arch": [64]},
 }
 
 METHODS = ("CAI", "CAI-var", "ADHDP", "ADHDP-delayed", "TD3", "DDPG")
