@@ -5,8 +5,6 @@ from typing import Any, ClassVar
 
 import numpy as np
 import torch as th
-from stable_baselines3.common.buffers import ReplayBuffer
-from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from stable_baselines3.common.utils import polyak_update
@@ -35,8 +33,8 @@ class CAI(ThesisOffPolicyAlgorithm):
     The variance is updated before the count is taken, so the count is at most ⌈1 / √β_v⌉.
 
     Takes every keyword of :class:`~sb3_contcontrol.common.off_policy.ThesisOffPolicyAlgorithm`
-    (exploration, delayed actor updates, thesis/replay mode); the ones below are CAI's own or
-    have CAI's defaults. Presets: ``CAI("MlpPolicy", env, **CAI.presets["thesis"])`` or ``["replay"]``.
+    (exploration, delayed actor updates, thesis/replay mode) with its defaults; the most used are
+    listed below, with CAI's own two. Presets: ``CAI("MlpPolicy", env, **CAI.presets["thesis"])`` or ``["replay"]``.
 
     :param policy: the policy model to use (``"MlpPolicy"``)
     :param env: the environment to learn from (if registered in Gym, can be str)
@@ -68,44 +66,15 @@ class CAI(ThesisOffPolicyAlgorithm):
         policy: str | type[CAIPolicy],
         env: GymEnv | str,
         learning_rate: float | Schedule = 1e-3,
-        actor_learning_rate: float | Schedule | None = None,
-        online: bool = False,
         variance: bool = False,
         variance_rate: float = 0.001,
-        buffer_size: int = 1_000_000,
-        learning_starts: int = 100,
-        batch_size: int = 256,
-        tau: float | None = 0.005,
-        gamma: float = 0.99,
-        train_freq: int | tuple[int, str] = 1,
-        gradient_steps: int = 1,
-        action_noise: ActionNoise | None = None,
-        replay_buffer_class: type[ReplayBuffer] | None = None,
-        replay_buffer_kwargs: dict[str, Any] | None = None,
         _init_setup_model: bool = True,
         **kwargs: Any,
     ) -> None:
         if not (isinstance(variance_rate, (int, float)) and 0 < variance_rate <= 1):
             raise ValueError(f"variance_rate={variance_rate!r} is out of range: expected a number in (0, 1]")
-        super().__init__(
-            policy,
-            env,
-            learning_rate,
-            actor_learning_rate=actor_learning_rate,
-            online=online,
-            buffer_size=buffer_size,
-            learning_starts=learning_starts,
-            batch_size=batch_size,
-            tau=tau,
-            gamma=gamma,
-            train_freq=train_freq,
-            gradient_steps=gradient_steps,
-            action_noise=action_noise,
-            replay_buffer_class=replay_buffer_class,
-            replay_buffer_kwargs=replay_buffer_kwargs,
-            _init_setup_model=False,
-            **kwargs,
-        )
+        # The variance state must exist before the model is set up, so setup waits until it does.
+        super().__init__(policy, env, learning_rate, _init_setup_model=False, **kwargs)
         self.variance = variance
         self.variance_rate = float(variance_rate)
         self.td_error_variance = 1.0
