@@ -7,7 +7,9 @@ from sb3_contcontrol import envs  # noqa: F401  (registers the environments)
 from sb3_contcontrol.adhdp import ADHDP
 from sb3_contcontrol.cai import CAI
 from sb3_contcontrol.common.schedules import DelayedActorUpdates, ExponentialSchedule
+from sb3_contcontrol.interpolating_actors import InterpolatingActors
+from sb3_contcontrol.wire_fitting import WireFitting
 
 __version__ = "0.1.0"
 
-__all__ = ["ADHDP", "CAI", "DelayedActorUpdates", "ExponentialSchedule"]
+__all__ = ["ADHDP", "CAI", "DelayedActorUpdates", "ExponentialSchedule", "InterpolatingActors", "WireFitting"]

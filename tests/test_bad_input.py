@@ -3,10 +3,12 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+import torch as th
 
-from sb3_contcontrol import ADHDP, CAI
+from sb3_contcontrol import ADHDP, CAI, InterpolatingActors, WireFitting
 
-ALGORITHMS = [CAI, ADHDP]
+ALGORITHMS = [WireFitting, ADHDP, InterpolatingActors, CAI]
+ACTOR_CRITICS = [ADHDP, InterpolatingActors, CAI]
 
 
 class UnboundedActions(gym.Env):
@@ -44,9 +46,7 @@ def test_unbounded_action_space_is_refused(algorithm):
         ({"exploration_initial_eps": 1.5}, "exploration_initial_eps"),
         ({"exploration_final_eps": -0.1}, "exploration_final_eps"),
         ({"exploration_fraction": 0.0}, "exploration_fraction"),
-        ({"actor_update_probability": 1.5}, "actor_update_probability"),
         ({"learning_rate": -1.0}, "learning_rate"),
-        ({"actor_learning_rate": 0.0}, "actor_learning_rate"),
         ({"tau": 0.0}, "tau"),
         ({"tau": 2.0}, "tau"),
         ({"policy_kwargs": {"use_target_networks": True}}, "use_target_networks"),
@@ -58,13 +58,58 @@ def test_out_of_range_hyperparameters(algorithm, kwargs, name):
         algorithm("MlpPolicy", "ThesisCartPole-v0", **kwargs)
 
 
+@pytest.mark.parametrize("algorithm", ACTOR_CRITICS)
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"actor_update_probability": 1.5}, "actor_update_probability"),
+        ({"actor_learning_rate": 0.0}, "actor_learning_rate"),
+    ],
+)
+def test_out_of_range_actor_hyperparameters(algorithm, kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        algorithm("MlpPolicy", "ThesisCartPole-v0", **kwargs)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"policy_kwargs": {"n_wires": 0}}, "n_wires"),
+        ({"policy_kwargs": {"n_wires": 2.5}}, "n_wires"),
+        ({"policy_kwargs": {"smoothing": -0.01}}, "smoothing"),
+        ({"policy_kwargs": {"interpolation_eps": 0.0}}, "interpolation_eps"),
+        ({"policy_kwargs": {"net_arch": {"pi": [8], "qf": [8]}}}, "net_arch"),
+        ({"actor_update_probability": 0.5}, "actor_update_probability"),
+        ({"actor_learning_rate": 0.01}, "actor_learning_rate"),
+    ],
+)
+def test_wire_fitting_bad_input(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        WireFitting("MlpPolicy", "ThesisCartPole-v0", **kwargs)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"policy_kwargs": {"interpolation_points": 1}}, "interpolation_points"),
+        ({"policy_kwargs": {"interpolation_points": 3.0}}, "interpolation_points"),
+        ({"policy_kwargs": {"weight_function": "softplus"}}, "weight_function"),
+        ({"policy_kwargs": {"actor_output_activation": th.nn.Tanh}}, "actor_output_activation"),
+        ({"actor_rule": "eq3.8"}, "actor_rule"),
+        ({"min_target": 0.0}, "min_target"),
+    ],
+)
+def test_interpolating_actors_bad_input(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        InterpolatingActors("MlpPolicy", "ThesisCartPole-v0", **kwargs)
+
+
 def test_cai_variance_rate_out_of_range():
     with pytest.raises(ValueError, match="variance_rate"):
         CAI("MlpPolicy", "ThesisCartPole-v0", variance=True, variance_rate=0.0)
 
 
 def test_thesis_mode_refuses_dropout():
-    import torch as th
     from stable_baselines3.common.torch_layers import FlattenExtractor
 
     class DropoutExtractor(FlattenExtractor):

@@ -3,7 +3,7 @@
 import pytest
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
-from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates
+from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates, InterpolatingActors, WireFitting
 
 
 def logged_tags(log_dir):
@@ -24,6 +24,12 @@ def logged_tags(log_dir):
         ),
         (CAI, {"exploration": "gaussian"}, {"rollout/exploration_std"}),
         (ADHDP, {"actor_update_probability": DelayedActorUpdates()}, {"rollout/exploration_std"}),
+        (
+            InterpolatingActors,
+            {"actor_update_probability": DelayedActorUpdates(), "exploration": "epsilon_greedy"},
+            {"train/weight_entropy", "train/sum_f_y", "rollout/exploration_rate"},
+        ),
+        (InterpolatingActors, {"actor_rule": "gradient"}, {"train/weight_entropy", "train/sum_f_y"}),
     ],
 )
 def test_tensorboard_metrics(tmp_path, mode, algorithm, kwargs, expected):
@@ -42,3 +48,16 @@ def test_tensorboard_metrics(tmp_path, mode, algorithm, kwargs, expected):
     }
     assert common | expected <= tags
     assert (tmp_path / f"{algorithm.__name__}_1").is_dir()
+
+
+@pytest.mark.parametrize("mode", ["thesis", "replay"])
+def test_wire_fitting_metrics(tmp_path, mode):
+    settings = {**WireFitting.presets[mode], "exploration": "epsilon_greedy"}
+    if mode == "replay":
+        settings.update(learning_starts=20, batch_size=16)
+    model = WireFitting("MlpPolicy", "ThesisCartPole-v0", tensorboard_log=str(tmp_path), seed=0, **settings)
+    model.learn(400, log_interval=1)
+    tags = logged_tags(tmp_path)
+    expected = {"train/td_error", "train/greedy_wire", "train/wire_value_spread", "rollout/exploration_rate"}
+    assert expected <= tags
+    assert not {"train/actor_update_fraction", "train/actor_update_probability"} & tags  # no separate actor

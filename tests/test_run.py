@@ -1,4 +1,4 @@
-"""SB3-style checks run over every algorithm, both modes and both explorations (as sb3-contrib's tests)."""
+"""SB3-style checks run over all four algorithms, both modes and both explorations (as sb3-contrib's tests)."""
 
 import numpy as np
 import pytest
@@ -7,9 +7,9 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.vec_env import VecNormalize
 
-from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates
+from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates, InterpolatingActors, WireFitting
 
-ALGORITHMS = [CAI, ADHDP]
+ALGORITHMS = [WireFitting, ADHDP, InterpolatingActors, CAI]
 MODES = ["thesis", "replay"]
 EXPLORATIONS = ["gaussian", "epsilon_greedy"]
 SMALL = {"policy_kwargs": {"net_arch": [16]}}
@@ -37,8 +37,11 @@ def test_short_learn(algorithm, mode, exploration):
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
 @pytest.mark.parametrize("mode", MODES)
 def test_same_seed_same_run(algorithm, mode):
+    # Wire Fitting has no separate actor; the others run their delayed versions, which draw random numbers.
+    delayed = {} if algorithm is WireFitting else {"actor_update_probability": DelayedActorUpdates()}
+
     def run():
-        model = make(algorithm, mode, "epsilon_greedy", actor_update_probability=DelayedActorUpdates()).learn(400)
+        model = make(algorithm, mode, "epsilon_greedy", **delayed).learn(400)
         return th.cat([p.flatten() for p in model.policy.parameters()])
 
     first, second = run(), run()
@@ -49,7 +52,7 @@ def test_same_seed_same_run(algorithm, mode):
 def test_different_seeds_differ(algorithm):
     first = make(algorithm, "thesis", "gaussian", seed=1).learn(200)
     second = make(algorithm, "thesis", "gaussian", seed=2).learn(200)
-    assert not th.equal(next(first.actor.parameters()), next(second.actor.parameters()))
+    assert not th.equal(next(first.policy.parameters()), next(second.policy.parameters()))
 
 
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
@@ -122,7 +125,10 @@ def test_learn_without_arguments_uses_the_documented_default(monkeypatch):
     assert model.num_timesteps == 64
 
 
-def test_plain_constructor_is_replay_mode():
-    model = CAI("MlpPolicy", "ThesisCartPole-v0")
-    assert not model.online and model.critic_target is not None
-    assert isinstance(model.critic.optimizer, th.optim.Adam)
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_plain_constructor_is_replay_mode(algorithm):
+    model = algorithm("MlpPolicy", "ThesisCartPole-v0")
+    assert not model.online
+    assert any(name.endswith("_target") for name, _ in model.policy.named_children())
+    optimizers = [module.optimizer for module in model.policy.children() if hasattr(module, "optimizer")]
+    assert optimizers and all(isinstance(optimizer, th.optim.Adam) for optimizer in optimizers)

@@ -1,23 +1,38 @@
 """Saving and loading gives the same parameters, predictions and internal state (ε, p, TD variance)."""
 
+from operator import attrgetter
+
 import numpy as np
 import pytest
 import torch as th
 from stable_baselines3.common.env_util import make_vec_env
 
-from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates
+from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates, InterpolatingActors, WireFitting
 
 CASES = [
     (CAI, "thesis", {"variance": True, "exploration": "epsilon_greedy"}),
     (CAI, "replay", {"variance": True, "exploration": "gaussian"}),
     (ADHDP, "thesis", {"actor_update_probability": DelayedActorUpdates(), "exploration": "epsilon_greedy"}),
     (ADHDP, "replay", {"actor_update_probability": DelayedActorUpdates(), "exploration": "gaussian"}),
+    (WireFitting, "thesis", {"exploration": "epsilon_greedy", "policy_kwargs": {"n_wires": 5, "share_network": False}}),
+    (WireFitting, "replay", {"exploration": "gaussian", "policy_kwargs": {"n_wires": 5, "smoothing": 0.1}}),
+    (
+        InterpolatingActors,
+        "thesis",
+        {
+            "actor_update_probability": DelayedActorUpdates(),
+            "exploration": "epsilon_greedy",
+            "policy_kwargs": {"interpolation_points": 4, "weight_function": "square"},
+        },
+    ),
+    (InterpolatingActors, "replay", {"actor_rule": "gradient", "exploration": "gaussian"}),
 ]
 
 
 @pytest.mark.parametrize("algorithm, mode, kwargs", CASES)
 def test_save_load_is_exact(tmp_path, algorithm, mode, kwargs):
-    settings = {**algorithm.presets[mode], **kwargs, "seed": 0, "policy_kwargs": {"net_arch": [16]}}
+    settings = {**algorithm.presets[mode], **kwargs, "seed": 0}
+    settings["policy_kwargs"] = {"net_arch": [16], **kwargs.get("policy_kwargs", {})}
     if mode == "replay":
         settings.update(buffer_size=500, batch_size=16, learning_starts=20)
     model = algorithm("MlpPolicy", "ThesisTracking-v0", **settings).learn(300)
@@ -27,10 +42,15 @@ def test_save_load_is_exact(tmp_path, algorithm, mode, kwargs):
 
     for name, tensor in model.policy.state_dict().items():
         assert th.equal(tensor, loaded.policy.state_dict()[name]), name
-    for attribute in ("actor", "critic"):
-        original = getattr(model, attribute).optimizer.state_dict()["state"]
-        restored = getattr(loaded, attribute).optimizer.state_dict()["state"]
-        assert original.keys() == restored.keys()
+    (_, *optimizers), _ = model._get_torch_save_params()
+    for name in optimizers:
+        original = attrgetter(name)(model).state_dict()["state"]
+        restored = attrgetter(name)(loaded).state_dict()["state"]
+        assert original.keys() == restored.keys(), name
+        for key in original:
+            for field, value in original[key].items():
+                assert th.equal(th.as_tensor(value), th.as_tensor(restored[key][field])), (name, key, field)
+    assert loaded.policy_kwargs == model.policy_kwargs
     observations = np.random.default_rng(0).uniform(-1, 1, size=(20, 4)).astype(np.float32)
     np.testing.assert_array_equal(
         model.predict(observations, deterministic=True)[0], loaded.predict(observations, deterministic=True)[0]
@@ -41,6 +61,11 @@ def test_save_load_is_exact(tmp_path, algorithm, mode, kwargs):
     assert loaded._current_progress_remaining == model._current_progress_remaining
     if algorithm is CAI:
         assert loaded.td_error_variance == model.td_error_variance != 1.0
+    if algorithm is InterpolatingActors:
+        assert loaded.actor_rule == model.actor_rule
     # The loaded model keeps learning, and the aliases point at the loaded networks.
-    assert loaded.actor is loaded.policy.actor and loaded.critic is loaded.policy.critic
+    if algorithm is WireFitting:
+        assert loaded.q_net is loaded.policy.q_net
+    else:
+        assert loaded.actor is loaded.policy.actor and loaded.critic is loaded.policy.critic
     loaded.learn(50, reset_num_timesteps=False)

@@ -81,8 +81,8 @@ class ADHDP(ThesisOffPolicyAlgorithm):
 
             update_actor = self._draw_actor_update()
             if update_actor:
-                # Actor (eq. 3.5): ascend Q(s, A(s)); only the actor's optimizer steps.
-                actor_loss = -self.critic(data.observations, self.actor(data.observations)).mean()
+                # Actor: ascend Q(s, A(s)) (eq. 3.5; Interpolating Actors replaces this by eq. 3.7).
+                actor_loss = self._actor_loss(data.observations)
                 self.actor.optimizer.zero_grad()
                 actor_loss.backward()
                 self.actor.optimizer.step()
@@ -120,9 +120,16 @@ class ADHDP(ThesisOffPolicyAlgorithm):
 
         update_actor = self._draw_actor_update()
         if update_actor:
-            # Actor (eq. 3.5): θ_A ← θ_A + β ∂Q(s, A(s))/∂A(s) · ∂A(s)/∂θ_A (summed over the step's envs)
-            policy_q = self.critic(obs, self.actor(obs))
-            directions = th.autograd.grad(policy_q.sum(), self._actor_params)
-            self._sgd_step(self._actor_params, directions, actor_lr)
+            # Actor (eq. 3.5): θ_A ← θ_A + β ∂Q(s, A(s))/∂A(s) · ∂A(s)/∂θ_A (Interpolating Actors: eq. 3.7)
+            self._sgd_step(self._actor_params, self._actor_directions(obs), actor_lr)
         self.logger.record_mean("train/td_error", float(td_error.mean()))
         self.logger.record_mean("train/actor_update_fraction", float(update_actor))
+
+    def _actor_loss(self, observations: th.Tensor) -> th.Tensor:
+        """Replay mode's actor loss (eq. 3.5): ascend Q(s, A(s)); only the actor's optimizer steps."""
+        return -self.critic(observations, self.actor(observations)).mean()
+
+    def _actor_directions(self, observations: th.Tensor) -> tuple[th.Tensor, ...]:
+        """Thesis mode's actor step direction (eq. 3.5), ∂Q(s, A(s))/∂A(s) · ∂A(s)/∂θ_A, summed over the envs."""
+        policy_q = self.critic(observations, self.actor(observations))
+        return th.autograd.grad(policy_q.sum(), self._actor_params)

@@ -67,7 +67,7 @@ class Actor(BasePolicy):
         self.features_dim = features_dim
         self.activation_fn = activation_fn
         self.output_activation = output_activation
-        layers = create_mlp(features_dim, int(action_space.shape[0]), net_arch, activation_fn)
+        layers = create_mlp(features_dim, self._output_dim(), net_arch, activation_fn)
         if output_activation is not None:
             layers.append(output_activation())
         self.mu = MLP(*layers)
@@ -82,6 +82,10 @@ class Actor(BasePolicy):
             features_extractor=self.features_extractor,
         )
         return data
+
+    def _output_dim(self) -> int:
+        """Size of the network's output: one number per action dimension."""
+        return int(self.action_space.shape[0])
 
     def forward(self, obs: th.Tensor) -> th.Tensor:
         return self.mu(self.extract_features(obs, self.features_extractor))
@@ -153,11 +157,74 @@ def split_net_arch(net_arch: list[int] | dict[str, list[int]] | None, critic_key
     return list(net_arch), list(net_arch)
 
 
-class ActorCriticPolicy(BasePolicy):
+class ThesisPolicy(BasePolicy):
+    """What the methods' policies share: SB3's BasePolicy with the action in [-1, 1] (unscaled at
+    the edge), the common constructor fields, optional target networks, a cheap ``set_training_mode``.
+
+    :param observation_space: the observation space
+    :param action_space: the (Box) action space
+    :param activation_fn: activation after each hidden layer (the thesis's networks are sigmoidal: tanh)
+    :param use_target_networks: keep Polyak-averaged target copies for bootstrapping (replay mode)
+    :param features_extractor_class: features extractor to use
+    :param features_extractor_kwargs: keyword arguments for the features extractor
+    :param normalize_images: whether to divide image observations by 255
+    :param optimizer_class: the optimizer of replay mode (thesis mode uses plain SGD)
+    :param optimizer_kwargs: keyword arguments for the optimizer
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Space,
+        action_space: spaces.Box,
+        activation_fn: type[nn.Module] = nn.Tanh,
+        use_target_networks: bool = False,
+        features_extractor_class: type[BaseFeaturesExtractor] = FlattenExtractor,
+        features_extractor_kwargs: dict[str, Any] | None = None,
+        normalize_images: bool = True,
+        optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
+        optimizer_kwargs: dict[str, Any] | None = None,
+    ) -> None:
+        super().__init__(
+            observation_space,
+            action_space,
+            features_extractor_class,
+            features_extractor_kwargs,
+            optimizer_class=optimizer_class,
+            optimizer_kwargs=optimizer_kwargs,
+            normalize_images=normalize_images,
+            squash_output=True,
+        )
+        self.activation_fn = activation_fn
+        self.use_target_networks = use_target_networks
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data = super()._get_constructor_parameters()
+        data.update(
+            activation_fn=self.activation_fn,
+            use_target_networks=self.use_target_networks,
+            lr_schedule=self._dummy_schedule,
+            optimizer_class=self.optimizer_class,
+            optimizer_kwargs=self.optimizer_kwargs,
+            features_extractor_class=self.features_extractor_class,
+            features_extractor_kwargs=self.features_extractor_kwargs,
+        )
+        return data
+
+    def forward(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
+        return self._predict(observation, deterministic=deterministic)
+
+    def set_training_mode(self, mode: bool) -> None:
+        # SB3 calls this on every collection step; only walk the modules when the mode changes.
+        if mode != self.training:
+            super().set_training_mode(mode)
+
+
+class ActorCriticPolicy(ThesisPolicy):
     """An actor A(s), a critic, their optimizers and, with ``use_target_networks``, target copies.
 
-    Subclasses say which critic (``critic_class``, and the ``net_arch`` key ``critic_key`` of its
-    hidden sizes) and whether the actor has a target copy (``actor_has_target``).
+    Subclasses say which actor (``actor_class``, with ``_actor_kwargs``) and critic (``critic_class``,
+    and the ``net_arch`` key ``critic_key`` of its hidden sizes) and whether the actor has a target
+    copy (``actor_has_target``).
     The greedy action is the actor's output clipped to [-1, 1].
 
     :param observation_space: the observation space
@@ -174,6 +241,7 @@ class ActorCriticPolicy(BasePolicy):
     :param optimizer_kwargs: keyword arguments for the optimizer
     """
 
+    actor_class: type[Actor] = Actor
     critic_class: type[Critic] = StateValueCritic
     critic_key = "vf"
     actor_has_target = False
@@ -196,18 +264,17 @@ class ActorCriticPolicy(BasePolicy):
         super().__init__(
             observation_space,
             action_space,
-            features_extractor_class,
-            features_extractor_kwargs,
+            activation_fn=activation_fn,
+            use_target_networks=use_target_networks,
+            features_extractor_class=features_extractor_class,
+            features_extractor_kwargs=features_extractor_kwargs,
+            normalize_images=normalize_images,
             optimizer_class=optimizer_class,
             optimizer_kwargs=optimizer_kwargs,
-            normalize_images=normalize_images,
-            squash_output=True,
         )
         self.net_arch = net_arch
         self.actor_net_arch, self.critic_net_arch = split_net_arch(net_arch, self.critic_key)
-        self.activation_fn = activation_fn
         self.actor_output_activation = actor_output_activation
-        self.use_target_networks = use_target_networks
         self.actor_target: Actor | None = None
         self.critic_target: Critic | None = None
         self._build(lr_schedule)
@@ -228,17 +295,21 @@ class ActorCriticPolicy(BasePolicy):
                 self.actor_target.load_state_dict(self.actor.state_dict())
                 self.actor_target.set_training_mode(False)
 
+    def _actor_kwargs(self) -> dict[str, Any]:
+        """Keywords of ``actor_class`` beyond those every actor takes."""
+        return {"output_activation": self.actor_output_activation}
+
     def _make_actor(self) -> Actor:
         features_extractor = self.make_features_extractor()
-        return Actor(
+        return self.actor_class(
             self.observation_space,
             self.action_space,
             net_arch=self.actor_net_arch,
             features_extractor=features_extractor,
             features_dim=features_extractor.features_dim,
             activation_fn=self.activation_fn,
-            output_activation=self.actor_output_activation,
             normalize_images=self.normalize_images,
+            **self._actor_kwargs(),
         ).to(self.device)
 
     def _make_critic(self) -> Critic:
@@ -255,26 +326,8 @@ class ActorCriticPolicy(BasePolicy):
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
         data = super()._get_constructor_parameters()
-        data.update(
-            net_arch=self.net_arch,
-            activation_fn=self.activation_fn,
-            actor_output_activation=self.actor_output_activation,
-            use_target_networks=self.use_target_networks,
-            lr_schedule=self._dummy_schedule,
-            optimizer_class=self.optimizer_class,
-            optimizer_kwargs=self.optimizer_kwargs,
-            features_extractor_class=self.features_extractor_class,
-            features_extractor_kwargs=self.features_extractor_kwargs,
-        )
+        data.update(net_arch=self.net_arch, actor_output_activation=self.actor_output_activation)
         return data
-
-    def forward(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
-        return self._predict(observation, deterministic=deterministic)
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
         return self.actor._predict(observation)
-
-    def set_training_mode(self, mode: bool) -> None:
-        # SB3 calls this on every collection step; only walk the modules when the mode changes.
-        if mode != self.training:
-            super().set_training_mode(mode)

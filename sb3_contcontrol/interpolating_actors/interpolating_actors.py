@@ -1,0 +1,105 @@
+"""Interpolating Actors (van Hasselt 2005, section 3.4.3)."""
+
+from typing import Any, ClassVar
+
+import torch as th
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
+
+from sb3_contcontrol.adhdp.adhdp import ADHDP
+from sb3_contcontrol.interpolating_actors.policies import InterpolatingActor, InterpolatingActorsPolicy, MlpPolicy
+
+ACTOR_RULES = ("normalized", "gradient")
+
+
+class InterpolatingActors(ADHDP):
+    """Interpolating Actors: per action dimension, the actor's outputs y_1..y_n weight n fixed
+    action values v_i spread over [-1, 1], A(s) = Σ_i f(y_i) v_i / Σ_j f(y_j); a Q(s, a) critic
+    learns as ADHDP's does, and the actor climbs it.
+
+    H. van Hasselt, "Reinforcement Learning using Continuous Actions", Utrecht 2005, 3.4.3.
+
+    - critic: descend ½ (r + γ (1 - done) Q(s', A(s')) - Q(s, a))² (as ADHDP)
+    - actor, ``actor_rule="normalized"`` (eq. 3.7, the default): with
+      target_j = f(y_j) + ∂Q(s, A(s))/∂f(y_j) (clamped at ``min_target`` > 0) and
+      target_scaled_j = target_j / Σ_k target_k,
+      θ_A ← θ_A + β Σ_j (target_scaled_j - f(y_j)) f'(y_j) ∂y_j/∂θ_A, which pulls Σ_j f(y_j) toward 1
+    - actor, ``actor_rule="gradient"`` (eq. 3.6): gradient ascent on Q(s, A(s)) through the normalisation
+
+    The number of points per dimension and f are the policy's:
+    ``policy_kwargs=dict(interpolation_points=3, weight_function="exp")``. The delayed version:
+    ``actor_update_probability=DelayedActorUpdates()``. Presets as ADHDP's:
+    ``InterpolatingActors("MlpPolicy", env, **InterpolatingActors.presets["thesis"])`` or ``["replay"]``.
+
+    :param policy: the policy model to use (``"MlpPolicy"``)
+    :param env: the environment to learn from (if registered in Gym, can be str)
+    :param learning_rate: the critic's learning rate α
+    :param actor_learning_rate: the actor's learning rate β (None: the same as α)
+    :param online: thesis mode (one SGD update per step, no replay, no target network) or replay mode
+    :param actor_rule: ``"normalized"`` (eq. 3.7) or ``"gradient"`` (eq. 3.6)
+    :param min_target: the floor of the unscaled targets f(y_j) + ∂Q/∂f(y_j) of eq. 3.7 (> 0), so they stay positive
+    :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``buffer_size``, ``batch_size``,
+        ``tau``, ``gamma``, ``exploration``, ``actor_update_probability``, ``tensorboard_log``, ``seed``, ...)
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": MlpPolicy}
+    presets: ClassVar[dict[str, dict[str, Any]]] = ADHDP.presets
+    policy: InterpolatingActorsPolicy
+    actor: InterpolatingActor
+
+    def __init__(
+        self,
+        policy: str | type[InterpolatingActorsPolicy],
+        env: GymEnv | str,
+        learning_rate: float | Schedule = 1e-3,
+        actor_learning_rate: float | Schedule | None = None,
+        online: bool = False,
+        actor_rule: str = "normalized",
+        min_target: float = 1e-6,
+        **kwargs: Any,
+    ) -> None:
+        if actor_rule not in ACTOR_RULES:
+            raise ValueError(f"actor_rule={actor_rule!r} is unknown: expected one of {ACTOR_RULES}")
+        if not (isinstance(min_target, (int, float)) and 0 < min_target < float("inf")):
+            raise ValueError(f"min_target={min_target!r} is out of range: expected a number > 0")
+        self.actor_rule = actor_rule
+        self.min_target = float(min_target)
+        super().__init__(policy, env, learning_rate, actor_learning_rate=actor_learning_rate, online=online, **kwargs)
+
+    def _scaled_targets(self, observations: th.Tensor, f_y: th.Tensor) -> th.Tensor:
+        """target_scaled_j = target_j / Σ_k target_k, target_j = f(y_j) + ∂Q(s, A(s))/∂f(y_j) (eq. 3.7)."""
+        weights = f_y.detach().requires_grad_(True)
+        policy_q = self.critic(observations, self.actor.interpolate(weights))
+        (dq_df,) = th.autograd.grad(policy_q.sum(), weights)
+        targets = (weights.detach() + dq_df).clamp_min(self.min_target)
+        return targets / targets.sum(dim=2, keepdim=True)
+
+    def _record_weights(self, f_y: th.Tensor) -> None:
+        """Log the entropy of the interpolation weights o and Σ_j f(y_j), averaged over the action dimensions."""
+        with th.no_grad():
+            sums = f_y.sum(dim=2, keepdim=True)
+            weights = f_y / sums
+            entropy = -(weights * th.log(weights.clamp_min(1e-12))).sum(dim=2)
+            self.logger.record_mean("train/weight_entropy", float(entropy.mean()))
+            self.logger.record_mean("train/sum_f_y", float(sums.mean()))
+
+    def _actor_loss(self, observations: th.Tensor) -> th.Tensor:
+        """Replay mode's actor loss: eq. 3.7 as ½ Σ_j (f(y_j) - target_scaled_j)², or eq. 3.6 as -Q(s, A(s))."""
+        f_y = self.actor.f(self.actor.outputs(observations))
+        self._record_weights(f_y)
+        if self.actor_rule == "gradient":
+            return -self.critic(observations, self.actor.interpolate(f_y)).mean()
+        scaled_targets = self._scaled_targets(observations, f_y)
+        return 0.5 * ((f_y - scaled_targets) ** 2).sum(dim=(1, 2)).mean()
+
+    def _actor_directions(self, observations: th.Tensor) -> tuple[th.Tensor, ...]:
+        """Thesis mode's actor step direction, summed over the envs."""
+        f_y = self.actor.f(self.actor.outputs(observations))
+        self._record_weights(f_y)
+        if self.actor_rule == "gradient":
+            # eq. 3.6: ∂Q(s, A(s))/∂θ_A through the normalisation o_i = f(y_i) / Σ_j f(y_j)
+            policy_q = self.critic(observations, self.actor.interpolate(f_y))
+            return th.autograd.grad(policy_q.sum(), self._actor_params)
+        # eq. 3.7: Σ_j (target_scaled_j - f(y_j)) f'(y_j) ∂y_j/∂θ_A
+        scaled_targets = self._scaled_targets(observations, f_y)
+        return th.autograd.grad(f_y, self._actor_params, grad_outputs=scaled_targets - f_y.detach())

@@ -1,0 +1,136 @@
+"""Wire Fitting (Baird and Klopf 1993; van Hasselt 2005, section 3.4.1)."""
+
+from typing import Any, ClassVar
+
+import numpy as np
+import torch as th
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv
+from stable_baselines3.common.utils import polyak_update, update_learning_rate
+from torch.nn import functional as F
+
+from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
+from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
+from sb3_contcontrol.wire_fitting.policies import MlpPolicy, WireFittingPolicy, WireNetwork
+
+
+class WireFitting(ThesisOffPolicyAlgorithm):
+    """Wire Fitting: one network outputs n wires (actions a_i(s) and values q_i(s)) whose
+    interpolation is Q(s, a); the greedy action is the best wire's.
+
+    L. Baird and A. Klopf, "Reinforcement learning with high-dimensional, continuous actions", 1993;
+    H. van Hasselt, "Reinforcement Learning using Continuous Actions", Utrecht 2005, 3.4.1.
+
+    Learning (eq. 3.1 through the interpolation): with δ = r + γ (1 - done) max_i q_i(s') - Q(s, a),
+    θ ← θ + α δ ∂Q(s, a)/∂θ for the parameters of all wire actions and values. The number of
+    wires, the smoothing factor c, ε and whether actions and values share a network are the
+    policy's: ``policy_kwargs=dict(n_wires=9, smoothing=0.01, interpolation_eps=1e-6, share_network=True)``.
+
+    There is no separate actor, so ``actor_learning_rate`` and ``actor_update_probability`` do
+    not apply. Otherwise the constructor is
+    :class:`~sb3_contcontrol.common.off_policy.ThesisOffPolicyAlgorithm`'s (exploration, thesis or
+    replay mode). Presets: ``WireFitting("MlpPolicy", env, **WireFitting.presets["thesis"])`` or ``["replay"]``.
+
+    :param policy: the policy model to use (``"MlpPolicy"``)
+    :param env: the environment to learn from (if registered in Gym, can be str)
+    :param learning_rate: the learning rate α of the wire network
+    :param online: thesis mode (one SGD update per step, no replay, no target network) or replay mode
+    :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``buffer_size``, ``batch_size``,
+        ``tau``, ``gamma``, ``exploration``, ``exploration_std``, ``tensorboard_log``, ``seed``, ...)
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": MlpPolicy}
+    presets: ClassVar[dict[str, dict[str, Any]]] = {
+        "thesis": {**THESIS_MODE, "learning_rate": 0.01},
+        "replay": {**REPLAY_MODE, "learning_rate": 1e-3},
+    }
+    policy: WireFittingPolicy
+    q_net: WireNetwork
+    q_net_target: WireNetwork | None
+
+    def __init__(
+        self,
+        policy: str | type[WireFittingPolicy],
+        env: GymEnv | str,
+        learning_rate: float = 1e-3,
+        online: bool = False,
+        **kwargs: Any,
+    ) -> None:
+        for name, inert in (("actor_learning_rate", None), ("actor_update_probability", 1.0)):
+            if kwargs.get(name, inert) != inert:
+                raise ValueError(f"{name}={kwargs[name]!r} does not apply: Wire Fitting has no separate actor")
+        super().__init__(policy, env, learning_rate, online=online, **kwargs)
+
+    def _create_aliases(self) -> None:
+        self.q_net = self.policy.q_net
+        self.q_net_target = self.policy.q_net_target
+        self._q_params = list(self.q_net.parameters())
+
+    def _excluded_save_params(self) -> list[str]:
+        return [*super()._excluded_save_params(), "q_net", "q_net_target", "_q_params"]
+
+    def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
+        return ["policy", "q_net.optimizer"], []
+
+    def _update_optimizer_learning_rates(self) -> None:
+        learning_rate = self.lr_schedule(self._current_progress_remaining)
+        update_learning_rate(self.q_net.optimizer, learning_rate)
+        self.logger.record("train/learning_rate", learning_rate)
+
+    def _record_wires(self, wire_values: th.Tensor, record: Any) -> None:
+        """Log the greedy wire's index and the spread max_i q_i - min_i q_i of the wire values."""
+        with th.no_grad():
+            record("train/greedy_wire", float(wire_values.argmax(dim=1).float().mean()))
+            record(
+                "train/wire_value_spread", float((wire_values.max(dim=1).values - wire_values.min(dim=1).values).mean())
+            )
+
+    def train(self, gradient_steps: int, batch_size: int = 256) -> None:
+        if self.online:
+            self._train_online()
+            return
+        self.policy.set_training_mode(True)
+        self._update_optimizer_learning_rates()
+        losses, td_errors = [], []
+        for _ in range(gradient_steps):
+            self._n_updates += 1
+            data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
+            discounts = data.discounts if data.discounts is not None else self.gamma
+            with th.no_grad():
+                network = self.q_net_target if self.q_net_target is not None else self.q_net
+                _, next_wire_values = network(data.next_observations)
+                # r + γ (1 - done) max_i q_i(s'): the best wire is the interpolation's maximum.
+                target = data.rewards + (1 - data.dones) * discounts * next_wire_values.max(dim=1, keepdim=True).values
+            wire_actions, wire_values = self.q_net(data.observations)
+            q_values = self.q_net.interpolate(wire_actions, wire_values, data.actions)
+            # Descend ½ mean (target - Q(s, a))² with respect to every wire's action and value.
+            loss = 0.5 * F.mse_loss(q_values, target)
+            self.q_net.optimizer.zero_grad()
+            loss.backward()
+            self.q_net.optimizer.step()
+            if self.q_net_target is not None:
+                polyak_update(self._q_params, self.q_net_target.parameters(), self.tau)
+            losses.append(loss.item())
+            td_errors.append((target - q_values).mean().item())
+
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        self.logger.record("train/loss", np.mean(losses))
+        self.logger.record("train/td_error", np.mean(td_errors))
+        self._record_wires(wire_values, self.logger.record)
+
+    def _train_online(self) -> None:
+        """Thesis mode: one update from this step's transition(s), plain SGD."""
+        self._n_updates += 1
+        obs_and_next, actions, rewards, bootstrap = self._take_online_transition()
+        learning_rate, _ = self._current_learning_rates()
+        n = actions.shape[0]
+
+        wire_actions, wire_values = self.q_net(obs_and_next)
+        q_value = self.q_net.interpolate(wire_actions[:n], wire_values[:n], actions)
+        # δ = r + γ (1 - done) max_i q_i(s') - Q(s, a)
+        td_error = rewards + bootstrap * wire_values[n:].detach().max(dim=1, keepdim=True).values - q_value.detach()
+        # θ ← θ + α δ ∂Q(s, a)/∂θ (eq. 3.1), through the interpolation to all wires
+        directions = th.autograd.grad(q_value, self._q_params, grad_outputs=td_error)
+        self._sgd_step(self._q_params, directions, learning_rate)
+        self.logger.record_mean("train/td_error", float(td_error.mean()))
+        self._record_wires(wire_values[:n], self.logger.record_mean)

@@ -1,0 +1,118 @@
+"""Wire Fitting's interpolation and learning rule (thesis 3.4.1): the closed-form partial derivatives,
+the interpolation's shape, the greedy action and the thesis-mode update."""
+
+import numpy as np
+import pytest
+import torch as th
+from helpers import feed, online_model, snapshot, tensor
+
+from sb3_contcontrol import WireFitting
+from sb3_contcontrol.wire_fitting import wire_interpolation
+
+EPS = 1e-6
+
+
+def closed_form_partials(wire_actions, wire_values, action, c, eps):
+    """The thesis's ∂Q/∂a_j and ∂Q/∂q_j, written out from its formulas (one state)."""
+    q_max = wire_values.max()
+    distances = ((action - wire_actions) ** 2).sum(axis=1) + c * (q_max - wire_values) + eps
+    weighted_sum = (wire_values / distances).sum()
+    norm = (1.0 / distances).sum()
+    denominator = (norm * distances) ** 2
+    d_q_d_actions = 2 * (weighted_sum - norm * wire_values)[:, None] * (wire_actions - action) / denominator[:, None]
+    d_q_d_values = (norm * (distances + wire_values * c) - weighted_sum * c) / denominator
+    return d_q_d_actions, d_q_d_values
+
+
+@pytest.mark.parametrize("seed", range(5))
+@pytest.mark.parametrize("c", [0.01, 0.3])
+def test_autograd_equals_the_closed_form_partial_derivatives(seed, c):
+    rng = np.random.default_rng(seed)
+    n_wires, action_dim = 6, 2
+    wire_actions = rng.uniform(-1, 1, (n_wires, action_dim))
+    wire_values = rng.normal(0, 1, n_wires)
+    action = rng.uniform(-1, 1, action_dim)
+
+    actions_t = th.tensor(wire_actions[None], dtype=th.float64, requires_grad=True)
+    values_t = th.tensor(wire_values[None], dtype=th.float64, requires_grad=True)
+    q_value = wire_interpolation(actions_t, values_t, th.tensor(action[None]), c, EPS)
+    grad_actions, grad_values = th.autograd.grad(q_value.sum(), (actions_t, values_t))
+
+    want_actions, want_values = closed_form_partials(wire_actions, wire_values, action, c, EPS)
+    np.testing.assert_allclose(grad_actions[0].numpy(), want_actions, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(grad_values[0].numpy(), want_values, rtol=1e-9, atol=1e-12)
+    # The partials are not trivially zero: the closed form has something to agree with.
+    assert np.abs(want_actions).max() > 1e-3 and np.abs(want_values).max() > 1e-3
+
+
+def test_interpolation_passes_through_each_wire_when_c_is_small():
+    wire_actions = th.tensor([-0.9, -0.4, 0.1, 0.5, 0.8], dtype=th.float64).view(1, 5, 1)
+    wire_values = th.tensor([[0.3, -1.2, 0.9, 0.1, -0.5]], dtype=th.float64)
+    for i in range(5):
+        q_value = wire_interpolation(wire_actions, wire_values, wire_actions[:, i], 1e-6, 1e-9)
+        assert float(q_value) == pytest.approx(float(wire_values[0, i]), abs=1e-3)
+    # With a large c the interpolation is pulled toward the mean instead.
+    worst = int(wire_values.argmin())
+    smooth = wire_interpolation(wire_actions, wire_values, wire_actions[:, worst], 10.0, 1e-9)
+    assert float(smooth) > float(wire_values[0, worst]) + 0.05
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_maximum_over_a_dense_grid_lies_at_the_best_wire(seed):
+    rng = np.random.default_rng(seed)
+    wire_actions = th.tensor(rng.uniform(-1, 1, (1, 7, 1)))
+    wire_values = th.tensor(rng.normal(0, 1, (1, 7)))
+    grid = th.linspace(-1, 1, 4001, dtype=th.float64).view(-1, 1)
+    q_values = wire_interpolation(
+        wire_actions.expand(len(grid), -1, -1), wire_values.expand(len(grid), -1), grid, 0.01, EPS
+    )
+    best = int(wire_values.argmax())
+    assert float(grid[q_values.argmax()]) == pytest.approx(float(wire_actions[0, best, 0]), abs=1e-3)
+    assert float(q_values.max()) <= float(wire_values.max()) + 1e-9
+
+
+def test_greedy_action_is_the_best_wire_action():
+    model = online_model(WireFitting, env_id="ThesisTracking-v0")
+    observations = np.random.default_rng(0).uniform(-1, 1, (16, 4)).astype(np.float32)
+    with th.no_grad():
+        wire_actions, wire_values = model.q_net(th.as_tensor(observations))
+    best = wire_values.argmax(dim=1)
+    expected = wire_actions[th.arange(16), best].numpy()
+    actions, _ = model.predict(observations, deterministic=True)
+    np.testing.assert_allclose(actions, model.policy.unscale_action(expected), rtol=1e-5)
+    assert len(set(best.tolist())) > 1  # different states pick different wires
+
+
+S = [0.1, -0.2, 0.3, 0.05]
+S_NEXT = [0.12, -0.1, 0.25, 0.0]
+A = [0.4]
+
+
+@pytest.mark.parametrize("terminal", [False, True])
+@pytest.mark.parametrize("share_network", [True, False])
+def test_thesis_mode_update_is_td_error_times_gradient_of_the_interpolation(terminal, share_network):
+    model = online_model(WireFitting, learning_rate=0.05, policy_kwargs={"share_network": share_network})
+    before = snapshot(model.q_net)
+    with th.no_grad():
+        next_best = float(before(tensor(S_NEXT))[1].max())
+        q_before = float(before.q_value(tensor(S), tensor(A)))
+    target = 0.3 + (0.0 if terminal else model.gamma * next_best)
+    feed(model, S, A, 0.3, S_NEXT, terminal=terminal)
+    model.train(1, 1)
+    grads = th.autograd.grad(before.q_value(tensor(S), tensor(A)), list(before.parameters()))
+    for old, grad, new in zip(before.parameters(), grads, model.q_net.parameters(), strict=True):
+        th.testing.assert_close(new, old + 0.05 * (target - q_before) * grad)
+    with th.no_grad():
+        q_after = float(model.q_net.q_value(tensor(S), tensor(A)))
+    assert abs(target - q_after) < abs(target - q_before)
+
+
+def test_separate_networks_for_actions_and_values():
+    shared = online_model(WireFitting, policy_kwargs={"share_network": True, "n_wires": 4})
+    separate = online_model(WireFitting, policy_kwargs={"share_network": False, "n_wires": 4})
+    assert hasattr(shared.q_net, "wire_net") and not hasattr(shared.q_net, "action_net")
+    assert hasattr(separate.q_net, "action_net") and hasattr(separate.q_net, "value_net")
+    with th.no_grad():
+        wire_actions, wire_values = separate.q_net(tensor(S))
+    assert wire_actions.shape == (1, 4, 1) and wire_values.shape == (1, 4)
+    assert float(wire_actions.abs().max()) <= 1.0
