@@ -30,7 +30,7 @@ TASK_SETTINGS: dict[str, dict[str, Any]] = {
     "ThesisTrackingObstacle-v0": {"gamma": 0.95, "exploration_std": 0.1, "learning_rate": "lin_0.03", "net_arch": [64]},
 }
 
-METHODS = ("CAI", "CAI-var", "ADHDP", "ADHDP-delayed", "TD3", "DDPG")
+METHODS = ("CAI", "CAI-var", "ADHDP", "ADHDP-delayed", "WF", "IA", "IA-delayed", "TD3", "DDPG")
 
 
 def parse_schedule(value: Any) -> Any:
@@ -51,7 +51,7 @@ def build_model(
     from stable_baselines3 import DDPG, TD3
     from stable_baselines3.common.noise import NormalActionNoise
 
-    from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates
+    from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates, InterpolatingActors, WireFitting
 
     settings = effective_settings(env_id, overrides)
     net_arch = settings.pop("net_arch")
@@ -61,16 +61,29 @@ def build_model(
         noise = NormalActionNoise(np.zeros(action_dim), 0.1 * np.ones(action_dim))
         algorithm = TD3 if method == "TD3" else DDPG
         return algorithm("MlpPolicy", env, gamma=settings["gamma"], action_noise=noise, seed=seed)
-    algorithm = {"CAI": CAI, "CAI-var": CAI, "ADHDP": ADHDP, "ADHDP-delayed": ADHDP}[method]
+    algorithm = {
+        "CAI": CAI,
+        "CAI-var": CAI,
+        "ADHDP": ADHDP,
+        "ADHDP-delayed": ADHDP,
+        "WF": WireFitting,
+        "IA": InterpolatingActors,
+        "IA-delayed": InterpolatingActors,
+    }[method]
     kwargs = {**algorithm.presets["thesis"], **settings}
     for name in ("learning_rate", "actor_learning_rate"):
         if name in kwargs:
             kwargs[name] = parse_schedule(kwargs[name])
     if method == "CAI-var":
         kwargs["variance"] = True
-    if method == "ADHDP-delayed":
+    if method in ("ADHDP-delayed", "IA-delayed"):
         kwargs["actor_update_probability"] = DelayedActorUpdates()
-    kwargs["policy_kwargs"] = {"net_arch": net_arch, "activation_fn": th.nn.Tanh}
+    policy_keys = {"WF": ("n_wires", "smoothing"), "IA": ("interpolation_points", "weight_function")}
+    policy_kwargs = {"net_arch": net_arch, "activation_fn": th.nn.Tanh}
+    for name in policy_keys.get(method.split("-")[0], ()):
+        if name in kwargs:
+            policy_kwargs[name] = kwargs.pop(name)
+    kwargs["policy_kwargs"] = policy_kwargs
     return algorithm("MlpPolicy", env, seed=seed, **kwargs)
 
 
@@ -93,8 +106,12 @@ def run_one(
     model = build_model(method, env_id, seed, overrides, env_kwargs)
     evaluation = PeriodicEvaluation(env_id, eval_every=max(steps // 10, 1), n_episodes=eval_episodes)
     start = time.perf_counter()
-    model.learn(steps, callback=evaluation)
-    final_scores = evaluation.history[-1][2]
+    failure = None
+    try:
+        model.learn(steps, callback=evaluation)
+    except ValueError as error:  # a diverged run: NaN actions or values (the env and SB3 refuse them)
+        failure = f"diverged at step {model.num_timesteps}: {error}"
+    final_scores = evaluation.history[-1][2] if evaluation.history and failure is None else []
     return {
         "method": method,
         "task": env_id,
@@ -102,9 +119,10 @@ def run_one(
         "steps": steps,
         "overrides": {**(overrides or {}), **({"env": env_kwargs} if env_kwargs else {})},
         "settings": effective_settings(env_id, overrides),
-        "final_score": float(np.mean(final_scores)),
+        "failed": failure,
+        "final_score": float(np.mean(final_scores)) if final_scores else float("nan"),
         "final_scores": final_scores,
-        "solved": bool(env_id in CART_POLE_TASKS and min(final_scores) >= 1000),
+        "solved": bool(env_id in CART_POLE_TASKS and final_scores and min(final_scores) >= 1000),
         "curve": [(t, score) for t, score, _ in evaluation.history],
         "seconds": time.perf_counter() - start,
     }
@@ -153,12 +171,16 @@ def summarize(records: list[dict]) -> str:
         "|---" * 8 + "|",
     ]
     for (task, method, overrides, steps), runs in sorted(groups.items()):
-        scores = np.array([r["final_score"] for r in runs])
-        best = np.mean([max(score for _, score in r["curve"]) for r in runs])
+        finished = [r for r in runs if not r.get("failed")]
+        scores = np.array([r["final_score"] for r in finished])
+        final = f"{scores.mean():.3f} ± {scores.std():.3f}" if finished else "-"
+        curves = [max(score for _, score in r["curve"]) for r in runs if r["curve"]]
+        best = f"{np.mean(curves):.3f}" if curves else "-"
         solved = f"{sum(r['solved'] for r in runs)}/{len(runs)}" if task in CART_POLE_TASKS else ""
+        seeds = f"{len(runs)}" + (f" ({len(runs) - len(finished)} diverged)" if len(finished) < len(runs) else "")
         lines.append(
-            f"| {task} | {method} | {overrides if overrides != '{}' else ''} | {steps} | {len(runs)} "
-            f"| {scores.mean():.3f} ± {scores.std():.3f} | {best:.3f} | {solved} |"
+            f"| {task} | {method} | {overrides if overrides != '{}' else ''} | {steps} | {seeds} "
+            f"| {final} | {best} | {solved} |"
         )
     return "\n".join(lines)
 
@@ -210,9 +232,9 @@ def main() -> None:
             for future in as_completed(futures):
                 record = future.result()
                 append(args.out, record)
+                outcome = record["failed"] or f"{record['final_score']:.3f} ({score_unit(record['task'])})"
                 print(
-                    f"{record['task']} {record['method']} seed {record['seed']}: {record['final_score']:.3f} "
-                    f"({score_unit(record['task'])}), {record['seconds']:.0f} s",
+                    f"{record['task']} {record['method']} seed {record['seed']}: {outcome}, {record['seconds']:.0f} s",
                     flush=True,
                 )
     print(summarize(load(args.out)))

@@ -19,7 +19,7 @@ from typing import Any
 import torch as th
 from stable_baselines3 import DDPG
 
-from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates
+from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates, InterpolatingActors, WireFitting
 
 NET_ARCH = [64, 64]
 
@@ -34,6 +34,9 @@ def thesis_methods() -> dict[str, Callable[[str], Any]]:
         "CAI+Var": thesis(CAI, variance=True),
         "ADHDP": thesis(ADHDP),
         "ADHDP delayed": thesis(ADHDP, actor_update_probability=DelayedActorUpdates()),
+        "Wire Fitting": thesis(WireFitting),
+        "Interpolating Actors": thesis(InterpolatingActors),
+        "Interpolating Actors delayed": thesis(InterpolatingActors, actor_update_probability=DelayedActorUpdates()),
     }
 
 
@@ -63,10 +66,15 @@ def main() -> None:
     parser.add_argument("--env", default="ThesisCartPole-v0")
     parser.add_argument("--steps", type=int, default=5000, help="timed steps per method and round")
     parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--methods", nargs="+", help="a subset of the thesis methods (DDPG always runs)")
     args = parser.parse_args()
     th.set_num_threads(1)
 
-    methods = {"DDPG": ddpg, **thesis_methods()}
+    available = thesis_methods()
+    unknown = sorted(set(args.methods or ()) - set(available))
+    if unknown:
+        parser.error(f"--methods: unknown {unknown}; expected some of {sorted(available)}")
+    methods = {"DDPG": ddpg, **{name: make for name, make in available.items() if name in (args.methods or available)}}
     speeds: dict[str, list[float]] = {name: [] for name in methods}
     for round_index in range(args.rounds):
         for name, make in methods.items():

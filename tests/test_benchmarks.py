@@ -45,3 +45,29 @@ def test_learning_schedule_notation():
 def test_reference_scores_are_those_of_the_controllers():
     greedy = reference_policies("ThesisTracking-v0")["greedy pursuit"]
     assert evaluate(greedy, "ThesisTracking-v0", n_episodes=2).mean() > -0.5
+
+
+@pytest.mark.parametrize("method", ["WF", "IA", "IA-delayed"])
+def test_new_methods_run_in_the_learning_benchmark(method):
+    overrides = {"n_wires": 4} if method == "WF" else {"interpolation_points": 5}
+    record = learning.run_one(method, "ThesisTracking-v0", seed=0, steps=200, eval_episodes=1, overrides=overrides)
+    assert record["failed"] is None and len(record["curve"]) == 10
+    model = learning.build_model(method, "ThesisTracking-v0", 0, overrides)
+    if method == "WF":
+        assert model.q_net.n_wires == 4
+    else:
+        assert model.actor.interpolation_points == 5
+        assert (model.actor_update_schedule(1.0) < 1.0) == (method == "IA-delayed")
+
+
+def test_a_diverging_run_is_recorded_as_failed(monkeypatch):
+    from sb3_contcontrol import CAI
+
+    def diverge(self, *args, **kwargs):
+        raise ValueError("action contains NaN or inf: [nan]")
+
+    monkeypatch.setattr(CAI, "learn", diverge)
+    record = learning.run_one("CAI", "ThesisTracking-v0", seed=0, steps=200, eval_episodes=1)
+    assert "diverged" in record["failed"] and "NaN" in record["failed"]
+    assert record["final_scores"] == [] and record["final_score"] != record["final_score"]  # NaN
+    assert "1 diverged" in learning.summarize([record])
