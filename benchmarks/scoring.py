@@ -4,6 +4,7 @@
 - Cart pole: steps balanced, of 1000; an episode is solved when it balances all 1000.
 """
 
+import time
 from typing import Any
 
 import gymnasium as gym
@@ -67,7 +68,7 @@ class PeriodicEvaluation(BaseCallback):
     """Scores the greedy policy every ``eval_every`` steps (and at the end) with :func:`evaluate`.
 
     The scores land in ``self.history`` as ``(timesteps, mean score, scores)`` and in the logger
-    as ``eval/score``.
+    as ``eval/score``; ``self.seconds`` is the time spent evaluating (to leave out of throughput).
 
     :param env_id: the task to evaluate on (a fresh env, separate seeds from training)
     :param eval_every: steps between evaluations
@@ -82,12 +83,15 @@ class PeriodicEvaluation(BaseCallback):
         self.n_episodes = n_episodes
         self.eval_seed = seed
         self.history: list[tuple[int, float, list[float]]] = []
+        self.seconds = 0.0
         self._next = eval_every
 
     def _evaluate(self) -> None:
+        start = time.perf_counter()
         scores = evaluate(self.model, self.env_id, self.n_episodes, self.eval_seed)
         self.history.append((self.num_timesteps, float(np.mean(scores)), scores.tolist()))
         self.logger.record("eval/score", float(np.mean(scores)))
+        self.seconds += time.perf_counter() - start
 
     def _on_step(self) -> bool:
         if self.num_timesteps >= self._next:

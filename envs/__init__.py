@@ -6,7 +6,7 @@ Importing this module (which ``import sb3_contcontrol`` does) registers
 
 import gymnasium as gym
 
-from .cart_pole import ThesisCartPoleEnv
+from .cart_pole import SurvivalReward, ThesisCartPoleEnv
 from .reference import GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy, cart_pole_lqr_gains
 from .tracking import THESIS_OBSTACLE, ThesisTrackingEnv, ThesisTrackingObstacleEnv
 
@@ -15,6 +15,7 @@ __all__ = [
     "GreedyPursuitPolicy",
     "LinearCartPolePolicy",
     "RandomPolicy",
+    "SurvivalReward",
     "ThesisCartPoleEnv",
     "ThesisTrackingEnv",
     "ThesisTrackingObstacleEnv",

@@ -169,3 +169,15 @@ class ThesisCartPoleEnv(gym.Env):
         canvas.line(cart_x, axle_y, tip_x, tip_y, 10, (200, 150, 90))
         canvas.disc(cart_x, axle_y, 5, (80, 80, 200))
         return canvas.frame
+
+
+class SurvivalReward(gym.RewardWrapper):
+    """+1 on every step, whatever the env's reward: ``reward_mode="survival"`` as a wrapper.
+
+    For configuration files that can name a wrapper but not an env keyword (rl-zoo3's
+    ``env_wrapper: [sb3_contcontrol.envs.SurvivalReward]``). Evaluation on the unwrapped task
+    still scores balanced steps.
+    """
+
+    def reward(self, reward: SupportsFloat) -> float:
+        return 1.0

@@ -1,0 +1,391 @@
+"""The benchmark harness: every method of the thesis beside SB3's DDPG, TD3 and sb3-contrib's TQC.
+
+    python -m benchmarks.harness --suite quick --results results/quick
+    python -m benchmarks.harness --suite thesis --results results/thesis --seeds 10
+    python -m benchmarks.harness --suite full --backend ray --address auto
+
+Suites (``benchmarks.configs.SUITES``): ``quick`` (the seven methods with Gaussian exploration
+in thesis mode and the three baselines, on the thesis's three tasks, 3 seeds, 10,000 steps),
+``thesis`` (both explorations and both modes, 10 seeds, each task's ``n_timesteps``) and
+``full`` (also Pendulum-v1 and MountainCarContinuous-v0). Hyperparameters come from the YAML
+files in ``benchmarks/hyperparams/`` (rl-zoo3's format) and are checked, by building every
+model once, before any run starts.
+
+Each run is one process at a time (``--jobs`` at once, the number of cores by default; torch
+uses one thread per run), evaluated greedily every tenth (fifth in ``quick``) of its budget on
+separate episodes, and written atomically to ``RESULTS/runs/TASK/NAME.json`` when it ends; it
+logs to TensorBoard under ``RESULTS/tensorboard``. Running the same command again skips the
+runs already written, so a killed harness loses only the runs in flight. A run that diverges
+(a NaN action or parameter) is written as failed with its reason, and the others go on. At the
+end the report is written (``RESULTS/report.md``; ``python -m benchmarks.report RESULTS`` makes it
+again from the saved runs).
+"""
+
+import argparse
+import importlib
+import json
+import os
+import tempfile
+import time
+import uuid
+from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from benchmarks.configs import (
+    BASELINES,
+    TASKS,
+    ConfigError,
+    RunSpec,
+    build_grid,
+    parse_policy_kwargs,
+)
+
+SCHEDULED = ("learning_rate", "actor_learning_rate")
+
+
+# ---- building a model from a run's hyperparameters ----------------------------------------
+
+
+def _algorithm_class(spec: RunSpec) -> type:
+    if spec.method in BASELINES:
+        if spec.method == "TQC":
+            from sb3_contrib import TQC
+
+            return TQC
+        from stable_baselines3 import DDPG, TD3
+
+        return {"DDPG": DDPG, "TD3": TD3}[spec.method]
+    from sb3_contcontrol import ADHDP, CAI, InterpolatingActors, WireFitting
+
+    stem = Path(spec.config_file).stem
+    return {"wire_fitting": WireFitting, "adhdp": ADHDP, "interpolating_actors": InterpolatingActors, "cai": CAI}[stem]
+
+
+def _import(path: str) -> Any:
+    module, _, name = path.rpartition(".")
+    return getattr(importlib.import_module(module), name)
+
+
+def _wrapper(entries: Any, where: str) -> Callable | None:
+    """rl-zoo3's ``env_wrapper``: a class path, or a list of paths or ``{path: kwargs}``."""
+    if entries is None:
+        return None
+    entries = entries if isinstance(entries, list) else [entries]
+    wrappers = []
+    for entry in entries:
+        path, kwargs = next(iter(entry.items())) if isinstance(entry, dict) else (entry, None)
+        try:
+            wrappers.append((_import(path), kwargs or {}))
+        except (ImportError, AttributeError, ValueError) as error:
+            raise ConfigError(f"{where}: env_wrapper {path!r} cannot be imported: {error}") from error
+
+    def wrap(env: Any) -> Any:
+        for wrapper, kwargs in wrappers:
+            env = wrapper(env, **kwargs)
+        return env
+
+    return wrap
+
+
+def _noise(noise_type: str | None, noise_std: float, action_dim: int, where: str) -> Any:
+    from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
+
+    if noise_type is None:
+        return None
+    mean, sigma = np.zeros(action_dim), float(noise_std) * np.ones(action_dim)
+    if noise_type == "normal":
+        return NormalActionNoise(mean, sigma)
+    if noise_type == "ornstein-uhlenbeck":
+        return OrnsteinUhlenbeckActionNoise(mean, sigma)
+    raise ConfigError(f"{where}: noise_type={noise_type!r} is unknown: expected 'normal' or 'ornstein-uhlenbeck'")
+
+
+def make_model(spec: RunSpec, tensorboard_log: str | None = None, seed: int | None = None) -> Any:
+    """The model of one run, built from its YAML entry as rl-zoo3 would, plus the grid's variant."""
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.utils import LinearSchedule
+
+    import sb3_contcontrol  # noqa: F401  (registers the thesis's tasks)
+    from benchmarks.configs import THESIS_METHODS
+    from sb3_contcontrol import DelayedActorUpdates
+
+    where = f"{spec.config_file}: {spec.task}"
+    entry = dict(spec.hyperparams)
+    entry.pop("n_timesteps", None)
+    policy = entry.pop("policy", "MlpPolicy")
+    if entry.pop("normalize", False):
+        raise ConfigError(f"{where}: normalize: VecNormalize is not used by this harness (scores need raw rewards)")
+    wrapper = _wrapper(entry.pop("env_wrapper", None), where)
+    n_envs = entry.pop("n_envs", 1)
+    noise_type, noise_std = entry.pop("noise_type", None), entry.pop("noise_std", 0.1)
+    policy_kwargs = parse_policy_kwargs(entry.pop("policy_kwargs", {}), where)
+    for name in SCHEDULED:
+        value = entry.get(name)
+        if isinstance(value, str):
+            if not value.startswith("lin_"):
+                raise ConfigError(f"{where}: {name}={value!r}: expected a number or 'lin_<initial value>'")
+            entry[name] = LinearSchedule(float(value[4:]), 0.0, 1.0)
+    if spec.method not in BASELINES:
+        for name, value in THESIS_METHODS[spec.method][1].items():
+            entry[name] = DelayedActorUpdates() if value == "delayed" else value
+        entry["exploration"] = spec.exploration
+    seed = spec.seed if seed is None else seed
+    env = make_vec_env(spec.task, n_envs=n_envs, seed=seed, wrapper_class=wrapper)
+    action_noise = _noise(noise_type, noise_std, env.action_space.shape[0], where)
+    if action_noise is not None:
+        entry["action_noise"] = action_noise
+    algorithm = _algorithm_class(spec)
+    try:
+        return algorithm(
+            policy, env, policy_kwargs=policy_kwargs, tensorboard_log=tensorboard_log, seed=seed, verbose=0, **entry
+        )
+    except (TypeError, ValueError, AssertionError) as error:
+        raise ConfigError(f"{where}: {algorithm.__name__} rejects the hyperparameters: {error}") from error
+
+
+def validate(specs: Iterable[RunSpec]) -> None:
+    """Build each distinct configuration once, so a bad file fails before any run starts."""
+    seen = set()
+    for spec in specs:
+        key = (spec.label, spec.task)
+        if key not in seen:
+            seen.add(key)
+            make_model(spec, seed=0).env.close()
+
+
+# ---- one run ------------------------------------------------------------------------------
+
+
+def _divergence_check() -> Any:
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class DivergenceCheck(BaseCallback):
+        """Stops a run whose actions turn NaN or infinite (SB3 would go on silently)."""
+
+        def _on_step(self) -> bool:
+            actions = self.locals.get("actions")
+            if actions is not None and not np.all(np.isfinite(actions)):
+                raise FloatingPointError(f"non-finite action at step {self.num_timesteps}")
+            return True
+
+    return DivergenceCheck()
+
+
+def execute_run(spec: RunSpec, results: str, session: str) -> dict[str, Any]:
+    """Train and score one run; returns its record. Runs in a worker process (or a Ray task)."""
+    import torch as th
+    from stable_baselines3.common.callbacks import CallbackList
+
+    from benchmarks.scoring import PeriodicEvaluation
+
+    th.set_num_threads(1)
+    record: dict[str, Any] = {
+        "run_id": spec.run_id,
+        "fingerprint": spec.fingerprint(),
+        "method": spec.method,
+        "label": spec.label,
+        "exploration": spec.exploration,
+        "mode": spec.mode,
+        "task": spec.task,
+        "seed": spec.seed,
+        "steps": spec.steps,
+        "config_file": spec.config_file,
+        "hyperparams": json.loads(json.dumps(spec.hyperparams, default=str)),
+        "session": session,
+        "failed": None,
+    }
+    start = time.perf_counter()
+    evaluation = PeriodicEvaluation(spec.task, eval_every=spec.eval_every, n_episodes=spec.eval_episodes)
+    model = None
+    try:
+        model = make_model(spec, tensorboard_log=str(Path(results) / "tensorboard" / spec.task))
+        model.learn(
+            spec.steps,
+            callback=CallbackList([_divergence_check(), evaluation]),
+            tb_log_name=spec.label.replace(" ", "__") + f"__seed{spec.seed}",
+        )
+        if not all(bool(th.isfinite(p).all()) for p in model.policy.parameters()):
+            raise FloatingPointError("non-finite network parameters at the end of the run")
+    except (ValueError, FloatingPointError, RuntimeError) as error:
+        at = model.num_timesteps if model is not None else 0
+        record["failed"] = f"{type(error).__name__} at step {at}: {error}"
+    seconds = time.perf_counter() - start
+    final = evaluation.history[-1][2] if evaluation.history and record["failed"] is None else []
+    solved_at = TASKS[spec.task].solved_at
+    train_seconds = max(seconds - evaluation.seconds, 1e-9)
+    record.update(
+        final_scores=final,
+        final_score=float(np.mean(final)) if final else None,
+        solved=bool(final) and solved_at is not None and min(final) >= solved_at,
+        curve=[[t, score] for t, score, _ in evaluation.history],
+        seconds=seconds,
+        train_seconds=train_seconds,
+        steps_per_second=(model.num_timesteps / train_seconds) if model is not None else None,
+    )
+    return record
+
+
+# ---- the grid ----------------------------------------------------------------------------
+
+
+def run_path(results: Path, spec: RunSpec) -> Path:
+    return results / "runs" / f"{spec.run_id}.json"
+
+
+def write_json_atomically(path: Path, data: Any) -> None:
+    """Write to a temporary file in the same folder, then rename: readers never see half a file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w") as stream:
+            json.dump(data, stream, indent=1)
+            stream.flush()
+            os.fsync(stream.fileno())
+        os.replace(temporary, path)
+    finally:
+        if os.path.exists(temporary):
+            os.remove(temporary)
+
+
+def finished(results: Path, spec: RunSpec) -> bool:
+    """Whether the run is already written, with the same configuration."""
+    path = run_path(results, spec)
+    if not path.exists():
+        return False
+    try:
+        return json.loads(path.read_text()).get("fingerprint") == spec.fingerprint()
+    except (json.JSONDecodeError, OSError):
+        return False
+
+
+def write_references(results: Path, tasks: Iterable[str], episodes: int = 10) -> None:
+    """The reference controllers' scores (random; greedy pursuit or LQR), once per task."""
+    from benchmarks.scoring import evaluate, reference_policies
+
+    path = results / "references.json"
+    references = json.loads(path.read_text()) if path.exists() else {}
+    for task in tasks:
+        if task not in references:
+            references[task] = {
+                name: float(np.mean(evaluate(policy, task, n_episodes=episodes)))
+                for name, policy in reference_policies(task).items()
+            }
+    write_json_atomically(path, references)
+
+
+def _local(todo: list[RunSpec], results: Path, session: str, jobs: int, done: Callable[[dict], None]) -> None:
+    if jobs == 1:
+        for spec in todo:
+            done(execute_run(spec, str(results), session))
+        return
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        futures = [pool.submit(execute_run, spec, str(results), session) for spec in todo]
+        try:
+            for future in as_completed(futures):
+                done(future.result())
+        except BaseException:
+            for future in futures:
+                future.cancel()
+            raise
+
+
+def _ray(todo: list[RunSpec], results: Path, session: str, jobs: int, address: str | None, done: Callable) -> None:
+    try:
+        import ray
+    except ImportError as error:
+        raise ConfigError("--backend ray needs Ray: pip install 'sb3-contcontrol[ray]'") from error
+    started_here = not ray.is_initialized()
+    if started_here:
+        # Workers import this harness by name: give them the repository on their path.
+        root = str(Path(__file__).resolve().parent.parent)
+        python_path = os.pathsep.join(filter(None, [root, os.environ.get("PYTHONPATH")]))
+        ray.init(
+            address=address,
+            num_cpus=None if address else jobs,
+            include_dashboard=False,
+            log_to_driver=False,
+            runtime_env={"env_vars": {"PYTHONPATH": python_path}},
+        )
+    remote = ray.remote(num_cpus=1, max_retries=0)(execute_run)
+    try:
+        pending = [remote.remote(spec, str(results), session) for spec in todo]
+        while pending:
+            ready, pending = ray.wait(pending, num_returns=1)
+            done(ray.get(ready[0]))
+    finally:
+        if started_here:
+            ray.shutdown()
+
+
+def run_grid(
+    specs: list[RunSpec],
+    results: Path,
+    jobs: int | None = None,
+    backend: str = "local",
+    address: str | None = None,
+    progress: bool = True,
+) -> list[RunSpec]:
+    """Run what is not yet written; returns the runs that were done now."""
+    from tqdm import tqdm
+
+    if backend not in ("local", "ray"):
+        raise ConfigError(f"backend={backend!r}: expected 'local' or 'ray'")
+    jobs = jobs or os.cpu_count() or 1
+    todo = [spec for spec in specs if not finished(results, spec)]
+    validate(todo)
+    write_references(results, sorted({spec.task for spec in specs}))
+    session = f"{time.strftime('%Y%m%dT%H%M%S')}-{uuid.uuid4().hex[:6]}"
+    bar = tqdm(total=len(specs), initial=len(specs) - len(todo), unit="run", disable=not progress, smoothing=0.1)
+
+    def done(record: dict) -> None:
+        write_json_atomically(results / "runs" / f"{record['run_id']}.json", record)
+        bar.update(1)
+        if record["failed"]:
+            bar.write(f"{record['run_id']}: failed: {record['failed']}")
+
+    try:
+        if backend == "ray":
+            _ray(todo, results, session, jobs, address, done)
+        else:
+            _local(todo, results, session, jobs, done)
+    finally:
+        bar.close()
+    return todo
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--suite", default="quick", help="quick, thesis or full")
+    parser.add_argument("--results", type=Path, default=None, help="results folder (default: results/SUITE)")
+    parser.add_argument("--seeds", type=int, default=None, help="seeds 0..N-1 (default: the suite's)")
+    parser.add_argument("--methods", nargs="+", default=None, help="a subset of the suite's methods and baselines")
+    parser.add_argument("--tasks", nargs="+", default=None, help="a subset of the suite's tasks")
+    parser.add_argument("--steps", type=int, default=None, help="the budget of every run (default: the suite's)")
+    parser.add_argument("--jobs", type=int, default=None, help="runs at once (default: the number of cores)")
+    parser.add_argument("--backend", default="local", choices=["local", "ray"])
+    parser.add_argument("--address", default=None, help="Ray cluster address (default: start a local Ray)")
+    parser.add_argument("--no-report", action="store_true", help="do not write the report at the end")
+    args = parser.parse_args(argv)
+
+    from benchmarks.report import write_report
+
+    try:
+        specs = build_grid(args.suite, args.seeds, args.methods, args.tasks, args.steps)
+        results = args.results or Path("results") / args.suite
+        start = time.perf_counter()
+        ran = run_grid(specs, results, args.jobs, args.backend, args.address)
+    except ConfigError as error:
+        parser.exit(2, f"error: {error}\n")
+    elapsed = time.perf_counter() - start
+    print(f"{len(ran)} runs done now, {len(specs) - len(ran)} were already in {results}; {elapsed:.0f} s")
+    if not args.no_report:
+        report = write_report(results)
+        print(f"report: {report}")
+
+
+if __name__ == "__main__":
+    main()

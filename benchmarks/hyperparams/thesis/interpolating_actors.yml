@@ -1,0 +1,64 @@
+# Thesis mode (online SGD, one update per step, no replay, no target networks): Interpolating Actors (IA, IA-delayed).
+# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
+
+ThesisTracking-v0:
+  policy: MlpPolicy
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 100000
+  gamma: 0.95
+  exploration_std: 0.1
+  learning_rate: lin_0.03
+  actor_learning_rate: 0.001  # tuned for IA, seed 100
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
+
+ThesisTrackingObstacle-v0:
+  policy: MlpPolicy
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 100000
+  gamma: 0.95
+  exploration_std: 0.1
+  learning_rate: lin_0.03
+  actor_learning_rate: 0.001
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
+
+ThesisCartPole-v0:
+  policy: MlpPolicy
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 100000
+  gamma: 0.99
+  exploration_std: 0.3
+  learning_rate: 0.01
+  actor_learning_rate: 0.001  # tuned for IA, seed 100
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
+  env_wrapper:
+    - sb3_contcontrol.envs.SurvivalReward  # train on +1 a step; scored in balanced steps
+
+Pendulum-v1:
+  policy: MlpPolicy
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 50000
+  gamma: 0.95
+  exploration_std: 0.2
+  learning_rate: lin_0.01
+  actor_learning_rate: 0.001
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
+
+MountainCarContinuous-v0:
+  policy: MlpPolicy
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 100000
+  gamma: 0.99
+  exploration_std: 0.5
+  learning_rate: 0.01
+  actor_learning_rate: 0.001
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"

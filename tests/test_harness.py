@@ -1,0 +1,216 @@
+"""The benchmark harness: a tiny grid end to end, the report's numbers, resuming, Ray, bad configs."""
+
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+from benchmarks import configs, harness, report
+from benchmarks.configs import ConfigError, build_grid
+
+TINY = {"suite_name": "quick", "seeds": 2, "methods": ["CAI", "DDPG"], "tasks": ["ThesisTracking-v0"], "steps": 300}
+
+
+def test_tiny_grid_end_to_end(tmp_path):
+    specs = build_grid(**TINY)
+    assert [spec.label for spec in specs] == ["CAI gaussian thesis"] * 2 + ["DDPG"] * 2
+    harness.run_grid(specs, tmp_path, jobs=2, progress=False)
+
+    runs = sorted(p.relative_to(tmp_path).as_posix() for p in (tmp_path / "runs").rglob("*.json"))
+    assert runs == [
+        "runs/ThesisTracking-v0/CAI__gaussian__thesis__seed0.json",
+        "runs/ThesisTracking-v0/CAI__gaussian__thesis__seed1.json",
+        "runs/ThesisTracking-v0/DDPG__seed0.json",
+        "runs/ThesisTracking-v0/DDPG__seed1.json",
+    ]
+    record = json.loads((tmp_path / runs[0]).read_text())
+    assert record["failed"] is None and record["steps"] == 300 and len(record["curve"]) == 5
+    assert record["steps_per_second"] > 0 and record["train_seconds"] <= record["seconds"]
+    assert (tmp_path / "tensorboard" / "ThesisTracking-v0" / "CAI__gaussian__thesis__seed0_1").is_dir()
+    references = json.loads((tmp_path / "references.json").read_text())
+    assert set(references["ThesisTracking-v0"]) == {"random", "greedy pursuit"}
+
+    path = report.write_report(tmp_path)
+    text = path.read_text()
+    for heading in ("### Final results", "### Speed of learning", "### Throughput", "### What it shows"):
+        assert heading in text
+    assert "| DDPG |" in text and "| 1.00 |" in text  # DDPG's ratio to itself
+    assert (tmp_path / "figures" / "ThesisTracking-v0.png").stat().st_size > 1000
+
+
+def saved_run(label, seed, final, curve, task="ThesisCartPole-v0", failed=None, speed=100.0):
+    return {
+        "run_id": f"{task}/{label}__seed{seed}",
+        "label": label,
+        "method": label.split()[0],
+        "task": task,
+        "seed": seed,
+        "steps": 20,
+        "session": "s1",
+        "failed": failed,
+        "final_score": final,
+        "final_scores": [] if failed else [final],
+        "solved": final is not None and final >= 1000,
+        "curve": curve,
+        "steps_per_second": speed,
+    }
+
+
+def write_runs(folder, runs):
+    for run in runs:
+        path = folder / "runs" / f"{run['run_id']}.json"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(run))
+
+
+def test_report_numbers_from_fixed_runs(tmp_path):
+    write_runs(
+        tmp_path,
+        [
+            saved_run("CAI gaussian thesis", 0, 1000.0, [[0, 0.0], [10, 1000.0], [20, 1000.0]], speed=300.0),
+            saved_run("CAI gaussian thesis", 1, 400.0, [[0, 0.0], [10, 200.0], [20, 400.0]], speed=200.0),
+            saved_run("CAI gaussian thesis", 2, 700.0, [[0, 100.0], [10, 500.0], [20, 700.0]], speed=400.0),
+            saved_run("DDPG", 0, 100.0, [[0, 0.0], [10, 50.0], [20, 100.0]], speed=100.0),
+            saved_run("DDPG", 1, None, [[0, 0.0]], failed="FloatingPointError at step 5: nan", speed=None),
+        ],
+    )
+    (tmp_path / "references.json").write_text(json.dumps({"ThesisCartPole-v0": {"random": 31.6}}))
+    text = report.build_report(tmp_path, figures=False)
+
+    # By hand: final scores 1000, 400, 700: mean 700, sample std 300; 1 of 3 solved.
+    assert "| CAI gaussian thesis | 3 | 700.000 | 300.000 |" in text
+    assert "| 1/3 | 0 |" in text
+    low, high = report.bootstrap_interval(np.array([1000.0, 400.0, 700.0]))
+    assert 400 <= low < 700 < high <= 1000
+    assert f"[{low:.3f}, {high:.3f}]" in text
+    # Areas: (500*10 + 1000*10)/20 = 750, (100*10 + 300*10)/20 = 200, (300*10 + 600*10)/20 = 450: mean 466.667.
+    assert report.curve_area([[0, 0.0], [10, 1000.0], [20, 1000.0]]) == 750.0
+    assert "| CAI gaussian thesis | 466.667 ± 275.379 |" in text
+    # Level 500: seed 0 at step 10, seed 2 at step 10 (500 >= 500), seed 1 never.
+    assert "| 2/3 | 10 |" in text
+    # DDPG: one diverged run, counted and left out.
+    assert "| DDPG | 2 | 100.000 | 0.000 | [100.000, 100.000] | 0/2 | 1 |" in text
+    assert "1 diverged" in text
+    # Throughput: medians 300 and 100, ratio 3.00.
+    assert "| CAI gaussian thesis | 300 | 3.00 |" in text
+    assert "random 31.600" in text
+    assert "The thesis's headline holds here" in text
+
+
+def test_interrupted_grid_resumes_without_redoing_finished_runs(tmp_path, monkeypatch):
+    specs = build_grid(**{**TINY, "methods": ["CAI"], "seeds": 3, "steps": 200})
+    real = harness.execute_run
+    calls = []
+
+    def interrupted(spec, results, session):
+        calls.append(spec.run_id)
+        if len(calls) == 2:
+            raise KeyboardInterrupt  # the harness is killed during the second run
+        return real(spec, results, session)
+
+    monkeypatch.setattr(harness, "execute_run", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        harness.run_grid(specs, tmp_path, jobs=1, progress=False)
+    written = sorted((tmp_path / "runs").rglob("*"))
+    assert [p.name for p in written if p.is_file()] == ["CAI__gaussian__thesis__seed0.json"]  # no partial files
+    first = (tmp_path / "runs" / "ThesisTracking-v0" / "CAI__gaussian__thesis__seed0.json").read_text()
+
+    calls.clear()
+    monkeypatch.setattr(
+        harness, "execute_run", lambda spec, results, session: calls.append(spec.run_id) or real(spec, results, session)
+    )
+    ran = harness.run_grid(specs, tmp_path, jobs=1, progress=False)
+    assert [spec.seed for spec in ran] == [1, 2] and len(calls) == 2
+    assert (tmp_path / "runs" / "ThesisTracking-v0" / "CAI__gaussian__thesis__seed0.json").read_text() == first
+    assert harness.run_grid(specs, tmp_path, jobs=1, progress=False) == []
+
+
+def test_a_changed_configuration_is_run_again(tmp_path):
+    (spec,) = build_grid(**{**TINY, "methods": ["CAI"], "seeds": 1, "steps": 200})
+    harness.run_grid([spec], tmp_path, jobs=1, progress=False)
+    assert harness.finished(tmp_path, spec)
+    (longer,) = build_grid(**{**TINY, "methods": ["CAI"], "seeds": 1, "steps": 250})
+    assert not harness.finished(tmp_path, longer)
+
+
+def test_a_diverging_run_is_recorded_and_the_grid_goes_on(tmp_path, monkeypatch):
+    from sb3_contcontrol import CAI
+
+    def diverge(self, *args, **kwargs):
+        raise ValueError("action contains NaN or inf: [nan nan]")
+
+    monkeypatch.setattr(CAI, "learn", diverge)
+    specs = build_grid(**{**TINY, "seeds": 1, "steps": 200})
+    harness.run_grid(specs, tmp_path, jobs=1, progress=False)
+    cai = json.loads((tmp_path / "runs" / "ThesisTracking-v0" / "CAI__gaussian__thesis__seed0.json").read_text())
+    ddpg = json.loads((tmp_path / "runs" / "ThesisTracking-v0" / "DDPG__seed0.json").read_text())
+    assert "NaN" in cai["failed"] and cai["final_score"] is None
+    assert ddpg["failed"] is None
+    assert "| CAI gaussian thesis | 1 | – | – | – | 1 |" in report.build_report(tmp_path, figures=False)
+
+
+def test_ray_backend_runs_the_tiny_grid(tmp_path):
+    pytest.importorskip("ray")
+    specs = build_grid(**{**TINY, "methods": ["CAI"], "steps": 200})
+    harness.run_grid(specs, tmp_path, jobs=2, backend="ray", progress=False)
+    records = [json.loads(p.read_text()) for p in (tmp_path / "runs").rglob("*.json")]
+    assert sorted(r["seed"] for r in records) == [0, 1]
+    assert all(r["failed"] is None and r["curve"] for r in records)
+
+
+@pytest.mark.parametrize(
+    "kwargs, words",
+    [
+        ({"suite_name": "huge"}, ["suite", "huge", "quick"]),
+        ({"suite_name": "quick", "methods": ["SAC"]}, ["method", "SAC"]),
+        ({"suite_name": "quick", "tasks": ["Pendulum-v1"]}, ["task", "Pendulum-v1"]),
+        ({"suite_name": "quick", "seeds": 0}, ["seeds"]),
+    ],
+)
+def test_unknown_names_are_refused(kwargs, words):
+    with pytest.raises(ConfigError) as error:
+        build_grid(**kwargs)
+    assert all(word in str(error.value) for word in words)
+
+
+@pytest.fixture
+def hyperparams(tmp_path, monkeypatch):
+    """A copy of the hyperparameter files that a test may break."""
+    folder = tmp_path / "hyperparams"
+    shutil.copytree(configs.HYPERPARAMS, folder)
+    monkeypatch.setattr(configs, "HYPERPARAMS", folder)
+    return folder
+
+
+def test_malformed_yaml_names_the_file(hyperparams):
+    (hyperparams / "thesis" / "cai.yml").write_text("ThesisTracking-v0: [unclosed\n")
+    with pytest.raises(ConfigError, match=r"thesis/cai\.yml: malformed YAML"):
+        build_grid(**TINY)
+
+
+@pytest.mark.parametrize(
+    "line, words",
+    [
+        ("  gamma: 2.0\n", ["cai.yml", "ThesisTracking-v0", "gamma"]),
+        ("  exploration_stdd: 0.1\n", ["cai.yml", "exploration_stdd"]),
+        ('  policy_kwargs: "dict(net_arch=[64], activation_fn=nn.Nope)"\n', ["cai.yml", "policy_kwargs", "nn.Nope"]),
+        ("  learning_rate: exp_0.1\n", ["cai.yml", "learning_rate"]),
+    ],
+)
+def test_rejected_hyperparameters_fail_before_any_run(hyperparams, tmp_path, line, words, capsys):
+    path = hyperparams / "thesis" / "cai.yml"
+    head, tail = path.read_text().split("ThesisTracking-v0:\n", 1)
+    block, rest = tail.split("\n\n", 1)
+    key = line.split(":")[0]
+    kept = [entry for entry in block.splitlines() if entry.split(":")[0] != key]  # YAML: a repeated key would win
+    path.write_text(head + "ThesisTracking-v0:\n" + line + "\n".join(kept) + "\n\n" + rest)
+    results = tmp_path / "results"
+    with pytest.raises(SystemExit) as exit_:
+        harness.main(
+            ["--suite", "quick", "--methods", "CAI", "--tasks", "ThesisTracking-v0", "--results", str(results)]
+        )
+    assert exit_.value.code == 2
+    message = capsys.readouterr().err
+    assert all(word in message for word in words), message
+    assert not (results / "runs").exists()
