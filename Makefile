@@ -5,7 +5,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint clean
+.PHONY: demo smoke test lint clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
@@ -13,7 +13,12 @@ $(STAMP): pyproject.toml constraints.txt
 	$(PY) -m pip install --quiet -c constraints.txt -e '.[dev,bench,ray]'
 	touch $(STAMP)
 
+# The main job: the benchmark harness's quick suite; leaves results/quick/report.md.
 demo: $(STAMP)
+	$(PY) -m benchmarks.harness --suite quick --results results/quick
+
+# A one-minute look: reference scores and CAI learning two tasks.
+smoke: $(STAMP)
 	$(PY) -m benchmarks.demo
 
 test: $(STAMP)

@@ -25,7 +25,6 @@ import argparse
 import importlib
 import json
 import os
-import tempfile
 import time
 import uuid
 from collections.abc import Callable, Iterable
@@ -35,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from benchmarks.atomic import write_json
 from benchmarks.configs import (
     BASELINES,
     TASKS,
@@ -236,21 +236,6 @@ def run_path(results: Path, spec: RunSpec) -> Path:
     return results / "runs" / f"{spec.run_id}.json"
 
 
-def write_json_atomically(path: Path, data: Any) -> None:
-    """Write to a temporary file in the same folder, then rename: readers never see half a file."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w") as stream:
-            json.dump(data, stream, indent=1)
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.replace(temporary, path)
-    finally:
-        if os.path.exists(temporary):
-            os.remove(temporary)
-
-
 def finished(results: Path, spec: RunSpec) -> bool:
     """Whether the run is already written, with the same configuration."""
     path = run_path(results, spec)
@@ -274,7 +259,7 @@ def write_references(results: Path, tasks: Iterable[str], episodes: int = 10) ->
                 name: float(np.mean(evaluate(policy, task, n_episodes=episodes)))
                 for name, policy in reference_policies(task).items()
             }
-    write_json_atomically(path, references)
+    write_json(path, references)
 
 
 def _local(todo: list[RunSpec], results: Path, session: str, jobs: int, done: Callable[[dict], None]) -> None:
@@ -342,7 +327,7 @@ def run_grid(
     bar = tqdm(total=len(specs), initial=len(specs) - len(todo), unit="run", disable=not progress, smoothing=0.1)
 
     def done(record: dict) -> None:
-        write_json_atomically(results / "runs" / f"{record['run_id']}.json", record)
+        write_json(results / "runs" / f"{record['run_id']}.json", record)
         bar.update(1)
         if record["failed"]:
             bar.write(f"{record['run_id']}: failed: {record['failed']}")

@@ -20,14 +20,13 @@ best, especially with Gaussian exploration) held.
 
 import argparse
 import json
-import os
-import tempfile
 from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from benchmarks.atomic import save_figure, write_text
 from benchmarks.configs import TASKS
 
 BOOTSTRAP_RESAMPLES = 10_000
@@ -216,20 +215,8 @@ def draw_curves(task: str, runs: list[dict[str, Any]], out: Path) -> None:
     ax.set_title(task)
     ax.legend(fontsize=6, ncol=2, loc="best")
     fig.tight_layout()
-    _save_atomically(fig, out)
+    save_figure(fig, out)
     plt.close(fig)
-
-
-def _save_atomically(fig: Any, out: Path) -> None:
-    out.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".png")
-    os.close(handle)
-    try:
-        fig.savefig(temporary)
-        os.replace(temporary, out)
-    finally:
-        if os.path.exists(temporary):
-            os.remove(temporary)
 
 
 def build_report(results: Path, figures: bool = True) -> str:
@@ -262,10 +249,7 @@ def write_report(results: Path, figures: bool = True) -> Path:
     """Write ``results/report.md`` (and the figures) atomically; returns its path."""
     text = build_report(results, figures)
     path = results / "report.md"
-    handle, temporary = tempfile.mkstemp(dir=results, prefix=".report.md.", suffix=".tmp")
-    with os.fdopen(handle, "w") as stream:
-        stream.write(text)
-    os.replace(temporary, path)
+    write_text(path, text)
     return path
 
 

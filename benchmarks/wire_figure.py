@@ -9,14 +9,13 @@ atomically (to a temporary file, then renamed).
 """
 
 import argparse
-import os
-import tempfile
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 import torch as th
 
+from benchmarks.atomic import save_figure
 from sb3_contcontrol import WireFitting
 
 
@@ -73,15 +72,7 @@ def draw(data: dict[str, np.ndarray], out: Path, title: str) -> None:
     ax.set_title(title)
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=out.parent, suffix=".png")
-    os.close(handle)
-    try:
-        fig.savefig(temporary)
-        os.replace(temporary, out)
-    finally:
-        if os.path.exists(temporary):
-            os.remove(temporary)
+    save_figure(fig, out)
     plt.close(fig)
 
 
