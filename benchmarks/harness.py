@@ -38,11 +38,13 @@ from benchmarks.atomic import write_json
 from benchmarks.configs import (
     BASELINES,
     TASKS,
+    THESIS_METHODS,
     ConfigError,
     RunSpec,
     build_grid,
     parse_policy_kwargs,
 )
+from benchmarks.learning import parse_schedule
 
 SCHEDULED = ("learning_rate", "actor_learning_rate")
 
@@ -61,8 +63,8 @@ def _algorithm_class(spec: RunSpec) -> type:
         return {"DDPG": DDPG, "TD3": TD3}[spec.method]
     from sb3_contcontrol import ADHDP, CAI, InterpolatingActors, WireFitting
 
-    stem = Path(spec.config_file).stem
-    return {"wire_fitting": WireFitting, "adhdp": ADHDP, "interpolating_actors": InterpolatingActors, "cai": CAI}[stem]
+    classes = {"wire_fitting": WireFitting, "adhdp": ADHDP, "interpolating_actors": InterpolatingActors, "cai": CAI}
+    return classes[THESIS_METHODS[spec.method][0]]
 
 
 def _import(path: str) -> Any:
@@ -107,10 +109,8 @@ def _noise(noise_type: str | None, noise_std: float, action_dim: int, where: str
 def make_model(spec: RunSpec, tensorboard_log: str | None = None, seed: int | None = None) -> Any:
     """The model of one run, built from its YAML entry as rl-zoo3 would, plus the grid's variant."""
     from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.utils import LinearSchedule
 
     import sb3_contcontrol  # noqa: F401  (registers the thesis's tasks)
-    from benchmarks.configs import THESIS_METHODS
     from sb3_contcontrol import DelayedActorUpdates
 
     where = f"{spec.config_file}: {spec.task}"
@@ -128,7 +128,7 @@ def make_model(spec: RunSpec, tensorboard_log: str | None = None, seed: int | No
         if isinstance(value, str):
             if not value.startswith("lin_"):
                 raise ConfigError(f"{where}: {name}={value!r}: expected a number or 'lin_<initial value>'")
-            entry[name] = LinearSchedule(float(value[4:]), 0.0, 1.0)
+            entry[name] = parse_schedule(value)
     if spec.method not in BASELINES:
         for name, value in THESIS_METHODS[spec.method][1].items():
             entry[name] = DelayedActorUpdates() if value == "delayed" else value
