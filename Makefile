@@ -10,7 +10,7 @@ STAMP := $(VENV)/.installed
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet -c constraints.txt torch==2.13.0
-	$(PY) -m pip install --quiet -c constraints.txt -e '.[dev,bench,ray]'
+	$(PY) -m pip install --quiet -c constraints.txt -e '.[dev,zoo,bench,ray]'
 	touch $(STAMP)
 
 # The main job: the benchmark harness's quick suite; leaves results/quick/report.md.

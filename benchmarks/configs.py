@@ -1,31 +1,29 @@
-"""The benchmark grid's vocabulary: methods, tasks, suites, and the YAML hyperparameter files.
+"""The benchmark grid's vocabulary: methods, tasks, suites, and the hyperparameter files.
 
-Hyperparameters live in ``benchmarks/hyperparams/`` in rl-zoo3's format: one file per
-algorithm, one top-level key per env id, with ``n_timesteps``, ``policy``, ``policy_kwargs``
-(a ``"dict(...)"`` string), ``env_wrapper``, ``noise_type``/``noise_std`` and ``lin_X``
-learning-rate schedules; every other key goes to the algorithm's constructor. The thesis's
-methods have one file per mode (``thesis/`` and ``replay/``), SB3's baselines one in
-``baselines/``. Variants (delayed, CACLA+Var) and the exploration are the grid's, not the files'.
+Hyperparameters are the package's shipped files (``sb3_contcontrol/hyperparams/``), in
+rl-zoo3's format, the same files ``python -m sb3_contcontrol.zoo train`` reads: one file per
+algorithm name (``thesis/cai-var.yml``, ``replay/adhdp-delayed.yml``, ``baselines/td3.yml``, ...),
+one top-level key per env id. Each method of the grid is one of those names; the exploration
+is the grid's (passed to the model as an override, like the zoo's ``-params``).
 """
 
-import ast
 import hashlib
 import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-HYPERPARAMS = Path(__file__).parent / "hyperparams"
+from sb3_contcontrol.zoo.config import HYPERPARAMS, ConfigError, load_yaml, shown
 
-# name: (algorithm file stem, the variant's own keywords)
-THESIS_METHODS: dict[str, tuple[str, dict[str, Any]]] = {
-    "WF": ("wire_fitting", {}),
-    "ADHDP": ("adhdp", {}),
-    "ADHDP-delayed": ("adhdp", {"actor_update_probability": "delayed"}),
-    "IA": ("interpolating_actors", {}),
-    "IA-delayed": ("interpolating_actors", {"actor_update_probability": "delayed"}),
-    "CAI": ("cai", {}),
-    "CAI-var": ("cai", {"variance": True}),
+# The grid's names of the methods: each is an rl-zoo3 algorithm name with a shipped file of its own.
+THESIS_METHODS: dict[str, str] = {
+    "WF": "wf",
+    "ADHDP": "adhdp",
+    "ADHDP-delayed": "adhdp-delayed",
+    "IA": "ia",
+    "IA-delayed": "ia-delayed",
+    "CAI": "cai",
+    "CAI-var": "cai-var",
 }
 BASELINES: dict[str, str] = {"DDPG": "ddpg", "TD3": "td3", "TQC": "tqc"}
 EXPLORATIONS = ("gaussian", "epsilon_greedy")
@@ -84,10 +82,6 @@ SUITES: dict[str, Suite] = {
 }
 
 
-class ConfigError(ValueError):
-    """A bad suite, method, task or hyperparameter file, reported before any run starts."""
-
-
 @dataclass(frozen=True)
 class RunSpec:
     """One run of the grid: a method (with its exploration and mode) on a task with a seed."""
@@ -118,59 +112,15 @@ class RunSpec:
         return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
+def zoo_algo(method: str) -> str:
+    """The rl-zoo3 algorithm name of a method of the grid."""
+    return BASELINES.get(method) or THESIS_METHODS[method]
+
+
 def config_path(method: str, mode: str | None) -> Path:
     if method in BASELINES:
         return HYPERPARAMS / "baselines" / f"{BASELINES[method]}.yml"
-    return HYPERPARAMS / str(mode) / f"{THESIS_METHODS[method][0]}.yml"
-
-
-def _shown(path: Path) -> str:
-    """The file's path as errors and records show it: relative to the repository when inside it."""
-    root = Path(__file__).resolve().parent.parent
-    return str(path.resolve().relative_to(root)) if path.resolve().is_relative_to(root) else str(path)
-
-
-def load_yaml(path: Path) -> dict[str, Any]:
-    """A hyperparameter file as a dict of env id to entry, or a ConfigError naming the file."""
-    import yaml
-
-    if not path.exists():
-        raise ConfigError(f"{_shown(path)}: no such hyperparameter file")
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as error:
-        raise ConfigError(f"{_shown(path)}: malformed YAML: {error}") from error
-    if not isinstance(data, dict) or not all(isinstance(entry, dict) for entry in data.values()):
-        raise ConfigError(f"{_shown(path)}: expected a mapping of env ids to mappings of hyperparameters")
-    return data
-
-
-def parse_policy_kwargs(text: str | dict[str, Any], where: str) -> dict[str, Any]:
-    """rl-zoo3's ``"dict(net_arch=[64, 64], activation_fn=nn.Tanh)"``, parsed without eval."""
-    if isinstance(text, dict):
-        return dict(text)
-    try:
-        tree = ast.parse(str(text), mode="eval").body
-        return _literal(tree)
-    except (SyntaxError, ValueError) as error:
-        message = f"{where}: policy_kwargs {text!r} is not a dict(...) of literals and nn.* names: {error}"
-        raise ConfigError(message) from error
-
-
-def _literal(node: ast.AST) -> Any:
-    from torch import nn
-
-    if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "dict" and not node.args:
-        return {keyword.arg: _literal(keyword.value) for keyword in node.keywords}
-    if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and node.value.id == "nn":
-        if not hasattr(nn, node.attr):
-            raise ValueError(f"nn.{node.attr} does not exist")
-        return getattr(nn, node.attr)
-    if isinstance(node, ast.List):
-        return [_literal(item) for item in node.elts]
-    if isinstance(node, ast.Dict):
-        return {_literal(k): _literal(v) for k, v in zip(node.keys, node.values, strict=True)}  # type: ignore[arg-type]
-    return ast.literal_eval(node)
+    return HYPERPARAMS / str(mode) / f"{THESIS_METHODS[method]}.yml"
 
 
 def select(names: list[str] | None, known: tuple[str, ...] | list[str], what: str) -> tuple[str, ...]:
@@ -210,12 +160,12 @@ def build_grid(
                 path = config_path(method, mode)
                 entries = load_yaml(path)
                 if task not in entries:
-                    raise ConfigError(f"{_shown(path)}: no entry for task {task!r}")
+                    raise ConfigError(f"{shown(path)}: no entry for task {task!r}")
                 entry = entries[task]
                 budget = steps or suite.steps or entry.get("n_timesteps")
                 if not isinstance(budget, (int, float)) or budget < 1:
                     message = f"n_timesteps={budget!r}: expected a number of steps >= 1"
-                    raise ConfigError(f"{_shown(path)}: {task}: {message}")
+                    raise ConfigError(f"{shown(path)}: {task}: {message}")
                 budget = int(budget)
                 for seed in range(seeds or suite.seeds):
                     specs.append(
@@ -228,7 +178,7 @@ def build_grid(
                             steps=budget,
                             eval_every=max(budget // suite.evaluations, 1),
                             eval_episodes=suite.eval_episodes,
-                            config_file=_shown(path),
+                            config_file=shown(path),
                             hyperparams=dict(entry),
                         )
                     )

@@ -22,7 +22,6 @@ again from the saved runs).
 """
 
 import argparse
-import importlib
 import json
 import os
 import time
@@ -35,116 +34,34 @@ from typing import Any
 import numpy as np
 
 from benchmarks.atomic import write_json
-from benchmarks.configs import (
-    BASELINES,
-    TASKS,
-    THESIS_METHODS,
-    ConfigError,
-    RunSpec,
-    build_grid,
-    parse_policy_kwargs,
-)
-from benchmarks.learning import parse_schedule
-
-SCHEDULED = ("learning_rate", "actor_learning_rate")
-
+from benchmarks.configs import BASELINES, TASKS, ConfigError, RunSpec, build_grid, config_path, zoo_algo
 
 # ---- building a model from a run's hyperparameters ----------------------------------------
 
 
-def _algorithm_class(spec: RunSpec) -> type:
-    if spec.method in BASELINES:
-        if spec.method == "TQC":
-            from sb3_contrib import TQC
-
-            return TQC
-        from stable_baselines3 import DDPG, TD3
-
-        return {"DDPG": DDPG, "TD3": TD3}[spec.method]
-    from sb3_contcontrol import ADHDP, CAI, InterpolatingActors, WireFitting
-
-    classes = {"wire_fitting": WireFitting, "adhdp": ADHDP, "interpolating_actors": InterpolatingActors, "cai": CAI}
-    return classes[THESIS_METHODS[spec.method][0]]
-
-
-def _import(path: str) -> Any:
-    module, _, name = path.rpartition(".")
-    return getattr(importlib.import_module(module), name)
-
-
-def _wrapper(entries: Any, where: str) -> Callable | None:
-    """rl-zoo3's ``env_wrapper``: a class path, or a list of paths or ``{path: kwargs}``."""
-    if entries is None:
-        return None
-    entries = entries if isinstance(entries, list) else [entries]
-    wrappers = []
-    for entry in entries:
-        path, kwargs = next(iter(entry.items())) if isinstance(entry, dict) else (entry, None)
-        try:
-            wrappers.append((_import(path), kwargs or {}))
-        except (ImportError, AttributeError, ValueError) as error:
-            raise ConfigError(f"{where}: env_wrapper {path!r} cannot be imported: {error}") from error
-
-    def wrap(env: Any) -> Any:
-        for wrapper, kwargs in wrappers:
-            env = wrapper(env, **kwargs)
-        return env
-
-    return wrap
-
-
-def _noise(noise_type: str | None, noise_std: float, action_dim: int, where: str) -> Any:
-    from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
-
-    if noise_type is None:
-        return None
-    mean, sigma = np.zeros(action_dim), float(noise_std) * np.ones(action_dim)
-    if noise_type == "normal":
-        return NormalActionNoise(mean, sigma)
-    if noise_type == "ornstein-uhlenbeck":
-        return OrnsteinUhlenbeckActionNoise(mean, sigma)
-    raise ConfigError(f"{where}: noise_type={noise_type!r} is unknown: expected 'normal' or 'ornstein-uhlenbeck'")
-
-
 def make_model(spec: RunSpec, tensorboard_log: str | None = None, seed: int | None = None) -> Any:
-    """The model of one run, built from its YAML entry as rl-zoo3 would, plus the grid's variant."""
-    from stable_baselines3.common.env_util import make_vec_env
-
-    import sb3_contcontrol  # noqa: F401  (registers the thesis's tasks)
-    from sb3_contcontrol import DelayedActorUpdates
+    """The model of one run: its entry (as read from the shipped file when the grid was built) and
+    the grid's exploration, turned into a model by rl-zoo3's own code, as ``python -m
+    sb3_contcontrol.zoo train`` does it (:func:`sb3_contcontrol.zoo.build_model`). VecNormalize
+    (the zoo's ``normalize``) is refused: the scores need the raw observations."""
+    from sb3_contcontrol.zoo import build_model
 
     where = f"{spec.config_file}: {spec.task}"
-    entry = dict(spec.hyperparams)
-    entry.pop("n_timesteps", None)
-    policy = entry.pop("policy", "MlpPolicy")
-    if entry.pop("normalize", False):
-        raise ConfigError(f"{where}: normalize: VecNormalize is not used by this harness (scores need raw rewards)")
-    wrapper = _wrapper(entry.pop("env_wrapper", None), where)
-    n_envs = entry.pop("n_envs", 1)
-    noise_type, noise_std = entry.pop("noise_type", None), entry.pop("noise_std", 0.1)
-    policy_kwargs = parse_policy_kwargs(entry.pop("policy_kwargs", {}), where)
-    for name in SCHEDULED:
-        value = entry.get(name)
-        if isinstance(value, str):
-            if not value.startswith("lin_"):
-                raise ConfigError(f"{where}: {name}={value!r}: expected a number or 'lin_<initial value>'")
-            entry[name] = parse_schedule(value)
+    if spec.hyperparams.get("normalize"):
+        raise ConfigError(f"{where}: normalize: VecNormalize is not used by this harness (scores need raw obs)")
+    overrides = dict(spec.hyperparams)
     if spec.method not in BASELINES:
-        for name, value in THESIS_METHODS[spec.method][1].items():
-            entry[name] = DelayedActorUpdates() if value == "delayed" else value
-        entry["exploration"] = spec.exploration
-    seed = spec.seed if seed is None else seed
-    env = make_vec_env(spec.task, n_envs=n_envs, seed=seed, wrapper_class=wrapper)
-    action_noise = _noise(noise_type, noise_std, env.action_space.shape[0], where)
-    if action_noise is not None:
-        entry["action_noise"] = action_noise
-    algorithm = _algorithm_class(spec)
-    try:
-        return algorithm(
-            policy, env, policy_kwargs=policy_kwargs, tensorboard_log=tensorboard_log, seed=seed, verbose=0, **entry
-        )
-    except (TypeError, ValueError, AssertionError) as error:
-        raise ConfigError(f"{where}: {algorithm.__name__} rejects the hyperparameters: {error}") from error
+        overrides["exploration"] = spec.exploration
+    model, _ = build_model(
+        zoo_algo(spec.method),
+        spec.task,
+        config_path(spec.method, spec.mode),
+        seed=spec.seed if seed is None else seed,
+        hyperparams=overrides,
+        n_timesteps=spec.steps,
+        tensorboard_log=tensorboard_log,
+    )
+    return model
 
 
 def validate(specs: Iterable[RunSpec]) -> None:
@@ -202,7 +119,7 @@ def execute_run(spec: RunSpec, results: str, session: str) -> dict[str, Any]:
     evaluation = PeriodicEvaluation(spec.task, eval_every=spec.eval_every, n_episodes=spec.eval_episodes)
     model = None
     try:
-        model = make_model(spec, tensorboard_log=str(Path(results) / "tensorboard" / spec.task))
+        model = make_model(spec, tensorboard_log=str(Path(results) / "tensorboard"))  # the zoo adds the task
         model.learn(
             spec.steps,
             callback=CallbackList([_divergence_check(), evaluation]),

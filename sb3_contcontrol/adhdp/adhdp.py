@@ -65,7 +65,7 @@ class ADHDP(ThesisOffPolicyAlgorithm):
         critic_losses, actor_losses, td_errors, actor_updates = [], [], [], []
         for _ in range(gradient_steps):
             self._n_updates += 1
-            data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
+            data = self._sample_replay(batch_size)
             discounts = data.discounts if data.discounts is not None else self.gamma
             with th.no_grad():
                 actor = self.actor_target if self.actor_target is not None else self.actor

@@ -10,24 +10,49 @@ from gymnasium import spaces
 from stable_baselines3.common.buffers import ReplayBuffer
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
-from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
-from stable_baselines3.common.utils import FloatSchedule, update_learning_rate
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, ReplayBufferSamples, Schedule
+from stable_baselines3.common.utils import FloatSchedule, LinearSchedule, update_learning_rate
 
 from sb3_contcontrol.common.policies import ActorCriticPolicy
-from sb3_contcontrol.common.schedules import ExponentialSchedule
+from sb3_contcontrol.common.schedules import DelayedActorUpdates, ExponentialSchedule
 
 EXPLORATIONS = ("gaussian", "epsilon_greedy")
 
 SelfThesisAlgorithm = TypeVar("SelfThesisAlgorithm", bound="ThesisOffPolicyAlgorithm")
 
 
-def _check_rate(name: str, value: float | Schedule | None, allow_none: bool = False) -> None:
+def parse_rate(name: str, value: float | str | Schedule | None, allow_none: bool = False) -> float | Schedule | None:
+    """A learning rate as given: a number > 0, a schedule, or rl-zoo3's ``"lin_<initial value>"``
+    (decaying linearly to 0 over the run), which becomes SB3's ``LinearSchedule``."""
     if value is None and allow_none:
-        return
+        return None
     if callable(value):
-        return
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-        raise ValueError(f"{name}={value!r} is out of range: expected a number > 0 or a schedule")
+        return value
+    if isinstance(value, str):
+        try:
+            initial = float(value[4:]) if value.startswith("lin_") else math.nan
+        except ValueError:
+            initial = math.nan
+        if math.isfinite(initial) and initial > 0:
+            return LinearSchedule(initial, 0.0, 1.0)
+        raise ValueError(f"{name}={value!r} is not a schedule: expected 'lin_<initial value>' with a value > 0")
+    if not (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0):
+        raise ValueError(f"{name}={value!r} is out of range: expected a number > 0, a schedule or 'lin_<value>'")
+    return value
+
+
+def parse_actor_update_probability(value: float | str | Schedule) -> float | Schedule:
+    """A probability in [0, 1], a schedule, or ``"delayed"``: the thesis's :class:`DelayedActorUpdates`."""
+    if value == "delayed":
+        return DelayedActorUpdates()
+    if callable(value):
+        return value
+    if not (isinstance(value, (int, float)) and not isinstance(value, bool) and 0 <= value <= 1):
+        raise ValueError(
+            f"actor_update_probability={value!r} is out of range: "
+            "expected a probability in [0, 1], a schedule or 'delayed'"
+        )
+    return value
 
 
 class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
@@ -51,8 +76,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
 
     :param policy: the policy model to use
     :param env: the environment to learn from (if registered in Gym, can be str)
-    :param learning_rate: the critic's learning rate (α), a float or a schedule
-    :param actor_learning_rate: the actor's learning rate (β); None uses ``learning_rate``
+    :param learning_rate: the critic's learning rate (α): a float, a schedule or ``"lin_<initial value>"``
+    :param actor_learning_rate: the actor's learning rate (β), as ``learning_rate``; None uses ``learning_rate``
     :param online: thesis mode (True) or replay mode (False), see above
     :param buffer_size: size of the replay buffer (replay mode)
     :param learning_starts: steps of uniformly random actions before learning starts
@@ -66,7 +91,10 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
     :param exploration_initial_eps: ε at the start of the run, in (0, 1]
     :param exploration_final_eps: ε from ``exploration_fraction`` of the run on, in (0, 1]
     :param exploration_fraction: fraction of the run over which ε decays, in (0, 1]
-    :param actor_update_probability: chance that an update moves the actor: a float in [0, 1] or a schedule
+    :param actor_update_probability: chance that an update moves the actor: a float in [0, 1], a schedule,
+        or ``"delayed"`` for :class:`~sb3_contcontrol.common.schedules.DelayedActorUpdates` (the thesis's 1 - p(t))
+    :param reward_scale: every reward is multiplied by this before the update (> 0); the value scale of
+        the critic. The optimal policy does not change; the env, its Monitor and evaluations see the raw reward
     :param action_noise: an SB3 action noise added after the exploration above
     :param replay_buffer_class: replay buffer class (replay mode)
     :param replay_buffer_kwargs: keyword arguments for the replay buffer
@@ -88,8 +116,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         self,
         policy: str | type[ActorCriticPolicy],
         env: GymEnv | str,
-        learning_rate: float | Schedule = 1e-3,
-        actor_learning_rate: float | Schedule | None = None,
+        learning_rate: float | str | Schedule = 1e-3,
+        actor_learning_rate: float | str | Schedule | None = None,
         online: bool = False,
         buffer_size: int = 1_000_000,
         learning_starts: int = 100,
@@ -103,7 +131,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         exploration_initial_eps: float = 1.0,
         exploration_final_eps: float = 0.01,
         exploration_fraction: float = 1.0,
-        actor_update_probability: float | Schedule = 1.0,
+        actor_update_probability: float | str | Schedule = 1.0,
+        reward_scale: float = 1.0,
         action_noise: ActionNoise | None = None,
         replay_buffer_class: type[ReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
@@ -116,8 +145,16 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         device: th.device | str = "auto",
         _init_setup_model: bool = True,
     ) -> None:
-        _check_rate("learning_rate", learning_rate)
-        _check_rate("actor_learning_rate", actor_learning_rate, allow_none=True)
+        learning_rate = parse_rate("learning_rate", learning_rate)
+        actor_learning_rate = parse_rate("actor_learning_rate", actor_learning_rate, allow_none=True)
+        actor_update_probability = parse_actor_update_probability(actor_update_probability)
+        if not (
+            isinstance(reward_scale, (int, float))
+            and not isinstance(reward_scale, bool)
+            and math.isfinite(reward_scale)
+            and reward_scale > 0
+        ):
+            raise ValueError(f"reward_scale={reward_scale!r} is out of range: expected a finite number > 0")
         if not (isinstance(gamma, (int, float)) and 0 <= gamma <= 1):
             raise ValueError(f"gamma={gamma!r} is out of range: expected a number in [0, 1]")
         if tau is not None and not (isinstance(tau, (int, float)) and 0 < tau <= 1):
@@ -135,13 +172,6 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         ):
             if not (isinstance(value, (int, float)) and 0 < value <= 1):
                 raise ValueError(f"{name}={value!r} is out of range: expected a number in (0, 1]")
-        if not callable(actor_update_probability) and not (
-            isinstance(actor_update_probability, (int, float)) and 0 <= actor_update_probability <= 1
-        ):
-            raise ValueError(
-                f"actor_update_probability={actor_update_probability!r} is out of range: "
-                "expected a probability in [0, 1] or a schedule"
-            )
         policy_kwargs = dict(policy_kwargs or {})
         if "use_target_networks" in policy_kwargs:
             raise ValueError("policy_kwargs['use_target_networks'] is set by the algorithm: pass tau (None for none)")
@@ -182,6 +212,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         self.exploration_fraction = float(exploration_fraction)
         self.exploration_rate = self.exploration_initial_eps if exploration == "epsilon_greedy" else 0.0
         self.actor_update_probability = actor_update_probability
+        self.reward_scale = float(reward_scale)
         self._online_transition: tuple[np.ndarray, ...] | None = None
 
         if _init_setup_model:
@@ -319,9 +350,14 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         return (
             th.as_tensor(np.concatenate((obs, next_obs)), device=device),
             th.as_tensor(actions, device=device),
-            th.as_tensor(rewards, dtype=th.float32, device=device).view(-1, 1),
+            th.as_tensor(self.reward_scale * rewards, dtype=th.float32, device=device).view(-1, 1),
             th.as_tensor(self.gamma * (1.0 - terminals), dtype=th.float32, device=device).view(-1, 1),
         )
+
+    def _sample_replay(self, batch_size: int) -> ReplayBufferSamples:
+        """Replay mode's minibatch, its rewards multiplied by ``reward_scale``."""
+        data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
+        return data if self.reward_scale == 1.0 else data._replace(rewards=self.reward_scale * data.rewards)
 
     # ---- pieces of the update rules ------------------------------------------------------
 

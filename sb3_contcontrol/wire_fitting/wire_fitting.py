@@ -94,7 +94,7 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         losses, td_errors = [], []
         for _ in range(gradient_steps):
             self._n_updates += 1
-            data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
+            data = self._sample_replay(batch_size)
             discounts = data.discounts if data.discounts is not None else self.gamma
             with th.no_grad():
                 network = self.q_net_target if self.q_net_target is not None else self.q_net

@@ -1,4 +1,4 @@
-# Replay mode (SB3's replay buffer, Adam, Polyak targets): Wire Fitting. Untuned defaults; rl-zoo3's format.
+# Replay mode (SB3's replay buffer, Adam, Polyak targets): Wire Fitting (wf). Untuned defaults; rl-zoo3's format.
 
 ThesisTracking-v0:
   policy: MlpPolicy

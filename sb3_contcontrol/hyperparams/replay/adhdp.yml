@@ -1,4 +1,4 @@
-# Replay mode (SB3's replay buffer, Adam, Polyak targets): ADHDP (ADHDP, ADHDP-delayed). Untuned defaults; rl-zoo3's format.
+# Replay mode (SB3's replay buffer, Adam, Polyak targets): ADHDP (adhdp; adhdp-delayed.yml is the delayed version). Untuned defaults; rl-zoo3's format.
 
 ThesisTracking-v0:
   policy: MlpPolicy
@@ -35,8 +35,8 @@ ThesisCartPole-v0:
   gamma: 0.99
   exploration_std: 0.3
   policy_kwargs: "dict(net_arch=[64, 64])"
-  env_wrapper:
-    - sb3_contcontrol.envs.SurvivalReward  # train on +1 a step; scored in balanced steps
+  env_kwargs:
+    reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps
 
 Pendulum-v1:
   policy: MlpPolicy

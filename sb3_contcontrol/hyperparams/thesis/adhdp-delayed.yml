@@ -1,19 +1,9 @@
-# Thesis mode (online SGD, one update per step, no replay, no target networks): Critic Actor Improvement (CAI, CAI-var).
+# Thesis mode (online SGD, one update per step, no replay, no target networks): ADHDP delayed (adhdp-delayed).
 # rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
 
 ThesisTracking-v0:
   policy: MlpPolicy
-  online: true
-  learning_starts: 0
-  tau: null
-  n_timesteps: 100000
-  gamma: 0.95
-  exploration_std: 0.1
-  learning_rate: lin_0.03  # tuned for CAI, seeds 100-101
-  policy_kwargs: "dict(net_arch=[64])"
-
-ThesisTrackingObstacle-v0:
-  policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
   tau: null
@@ -21,23 +11,40 @@ ThesisTrackingObstacle-v0:
   gamma: 0.95
   exploration_std: 0.1
   learning_rate: lin_0.03
+  actor_learning_rate: 0.001  # IA's tuned actor rate; ADHDP itself untuned
+  policy_kwargs: "dict(net_arch=[64])"
+
+ThesisTrackingObstacle-v0:
+  policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 100000
+  gamma: 0.95
+  exploration_std: 0.1
+  learning_rate: lin_0.03
+  actor_learning_rate: 0.001
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisCartPole-v0:
   policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
   gamma: 0.99
-  exploration_std: 0.3  # tuned for CAI, seeds 100-101
+  exploration_std: 0.3
   learning_rate: 0.01
+  actor_learning_rate: 0.001  # IA's tuned actor rate; ADHDP itself untuned
   policy_kwargs: "dict(net_arch=[64])"
-  env_wrapper:
-    - sb3_contcontrol.envs.SurvivalReward  # train on +1 a step; scored in balanced steps
+  env_kwargs:
+    reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps
 
 Pendulum-v1:
   policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
   tau: null
@@ -45,10 +52,12 @@ Pendulum-v1:
   gamma: 0.95
   exploration_std: 0.2
   learning_rate: lin_0.01
+  actor_learning_rate: 0.001
   policy_kwargs: "dict(net_arch=[64])"
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
   tau: null
@@ -56,4 +65,5 @@ MountainCarContinuous-v0:
   gamma: 0.99
   exploration_std: 0.5
   learning_rate: 0.01
+  actor_learning_rate: 0.001
   policy_kwargs: "dict(net_arch=[64])"

@@ -1,7 +1,8 @@
-# Replay mode (SB3's replay buffer, Adam, Polyak targets): Interpolating Actors (IA, IA-delayed). Untuned defaults; rl-zoo3's format.
+# Replay mode (SB3's replay buffer, Adam, Polyak targets): Interpolating Actors delayed (ia-delayed). Untuned defaults; rl-zoo3's format.
 
 ThesisTracking-v0:
   policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -14,6 +15,7 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -26,6 +28,7 @@ ThesisTrackingObstacle-v0:
 
 ThesisCartPole-v0:
   policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -35,11 +38,12 @@ ThesisCartPole-v0:
   gamma: 0.99
   exploration_std: 0.3
   policy_kwargs: "dict(net_arch=[64, 64], interpolation_points=3, weight_function='exp')"
-  env_wrapper:
-    - sb3_contcontrol.envs.SurvivalReward  # train on +1 a step; scored in balanced steps
+  env_kwargs:
+    reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps
 
 Pendulum-v1:
   policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -52,6 +56,7 @@ Pendulum-v1:
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64

@@ -1,4 +1,4 @@
-# Thesis mode (online SGD, one update per step, no replay, no target networks): ADHDP (ADHDP, ADHDP-delayed).
+# Thesis mode (online SGD, one update per step, no replay, no target networks): Interpolating Actors (ia; ia-delayed.yml is the delayed version).
 # rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
 
 ThesisTracking-v0:
@@ -10,8 +10,8 @@ ThesisTracking-v0:
   gamma: 0.95
   exploration_std: 0.1
   learning_rate: lin_0.03
-  actor_learning_rate: 0.001  # IA's tuned actor rate; ADHDP itself untuned
-  policy_kwargs: "dict(net_arch=[64])"
+  actor_learning_rate: 0.001  # tuned for IA, seed 100
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
@@ -23,7 +23,7 @@ ThesisTrackingObstacle-v0:
   exploration_std: 0.1
   learning_rate: lin_0.03
   actor_learning_rate: 0.001
-  policy_kwargs: "dict(net_arch=[64])"
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
 
 ThesisCartPole-v0:
   policy: MlpPolicy
@@ -34,10 +34,10 @@ ThesisCartPole-v0:
   gamma: 0.99
   exploration_std: 0.3
   learning_rate: 0.01
-  actor_learning_rate: 0.001  # IA's tuned actor rate; ADHDP itself untuned
-  policy_kwargs: "dict(net_arch=[64])"
-  env_wrapper:
-    - sb3_contcontrol.envs.SurvivalReward  # train on +1 a step; scored in balanced steps
+  actor_learning_rate: 0.001  # tuned for IA, seed 100
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
+  env_kwargs:
+    reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps
 
 Pendulum-v1:
   policy: MlpPolicy
@@ -49,7 +49,7 @@ Pendulum-v1:
   exploration_std: 0.2
   learning_rate: lin_0.01
   actor_learning_rate: 0.001
-  policy_kwargs: "dict(net_arch=[64])"
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
@@ -61,4 +61,4 @@ MountainCarContinuous-v0:
   exploration_std: 0.5
   learning_rate: 0.01
   actor_learning_rate: 0.001
-  policy_kwargs: "dict(net_arch=[64])"
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"

@@ -1,41 +1,47 @@
-# Thesis mode (online SGD, one update per step, no replay, no target networks): Wire Fitting.
+# Thesis mode (online SGD, one update per step, no replay, no target networks): CACLA+Var (cai-var).
 # rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
 
 ThesisTracking-v0:
   policy: MlpPolicy
+  variance: true  # CACLA+Var
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.8  # tuned for Wire Fitting, seeds 100-101
+  gamma: 0.95
   exploration_std: 0.1
-  learning_rate: lin_0.03
-  policy_kwargs: "dict(net_arch=[64], n_wires=9)"
+  learning_rate: lin_0.03  # tuned for CAI, seeds 100-101
+  policy_kwargs: "dict(net_arch=[64])"
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
+  variance: true  # CACLA+Var
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.8
+  gamma: 0.95
   exploration_std: 0.1
   learning_rate: lin_0.03
-  policy_kwargs: "dict(net_arch=[64], n_wires=9)"
+  policy_kwargs: "dict(net_arch=[64])"
 
 ThesisCartPole-v0:
   policy: MlpPolicy
+  variance: true  # CACLA+Var
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
   gamma: 0.99
-  exploration_std: 0.3
-  learning_rate: 0.001  # tuned for Wire Fitting, seed 100 (0.01 diverges)
-  policy_kwargs: "dict(net_arch=[64], n_wires=9)"
+  exploration_std: 0.3  # tuned for CAI, seeds 100-101
+  learning_rate: 0.01
+  policy_kwargs: "dict(net_arch=[64])"
+  env_kwargs:
+    reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps
 
 Pendulum-v1:
   policy: MlpPolicy
+  variance: true  # CACLA+Var
   online: true
   learning_starts: 0
   tau: null
@@ -43,10 +49,11 @@ Pendulum-v1:
   gamma: 0.95
   exploration_std: 0.2
   learning_rate: lin_0.01
-  policy_kwargs: "dict(net_arch=[64], n_wires=9)"
+  policy_kwargs: "dict(net_arch=[64])"
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
+  variance: true  # CACLA+Var
   online: true
   learning_starts: 0
   tau: null
@@ -54,4 +61,4 @@ MountainCarContinuous-v0:
   gamma: 0.99
   exploration_std: 0.5
   learning_rate: 0.01
-  policy_kwargs: "dict(net_arch=[64], n_wires=9)"
+  policy_kwargs: "dict(net_arch=[64])"

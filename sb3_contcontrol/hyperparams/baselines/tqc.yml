@@ -1,4 +1,4 @@
-# SB3's TD3 with Gaussian action noise N(0, 0.1²) (N(0, 0.5²) on MountainCarContinuous), the network size of
+# sb3-contrib's TQC with Gaussian action noise N(0, 0.1²) (N(0, 0.5²) on MountainCarContinuous), the network size of
 # the thesis methods' replay mode; rl-zoo3's format (works with `python -m rl_zoo3.train --conf-file`).
 
 ThesisTracking-v0:
@@ -36,8 +36,8 @@ ThesisCartPole-v0:
   noise_type: normal
   noise_std: 0.1
   policy_kwargs: "dict(net_arch=[64, 64])"
-  env_wrapper:
-    - sb3_contcontrol.envs.SurvivalReward  # train on +1 a step; scored in balanced steps
+  env_kwargs:
+    reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps
 
 Pendulum-v1:
   policy: MlpPolicy

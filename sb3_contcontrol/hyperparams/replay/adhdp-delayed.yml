@@ -1,0 +1,68 @@
+# Replay mode (SB3's replay buffer, Adam, Polyak targets): ADHDP delayed (adhdp-delayed). Untuned defaults; rl-zoo3's format.
+
+ThesisTracking-v0:
+  policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
+  learning_rate: 0.001
+  buffer_size: 100000
+  batch_size: 64
+  learning_starts: 1000
+  tau: 0.005
+  n_timesteps: 100000
+  gamma: 0.95
+  exploration_std: 0.1
+  policy_kwargs: "dict(net_arch=[64, 64])"
+
+ThesisTrackingObstacle-v0:
+  policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
+  learning_rate: 0.001
+  buffer_size: 100000
+  batch_size: 64
+  learning_starts: 1000
+  tau: 0.005
+  n_timesteps: 100000
+  gamma: 0.95
+  exploration_std: 0.1
+  policy_kwargs: "dict(net_arch=[64, 64])"
+
+ThesisCartPole-v0:
+  policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
+  learning_rate: 0.001
+  buffer_size: 100000
+  batch_size: 64
+  learning_starts: 1000
+  tau: 0.005
+  n_timesteps: 100000
+  gamma: 0.99
+  exploration_std: 0.3
+  policy_kwargs: "dict(net_arch=[64, 64])"
+  env_kwargs:
+    reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps
+
+Pendulum-v1:
+  policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
+  learning_rate: 0.001
+  buffer_size: 100000
+  batch_size: 64
+  learning_starts: 1000
+  tau: 0.005
+  n_timesteps: 50000
+  gamma: 0.95
+  exploration_std: 0.2
+  policy_kwargs: "dict(net_arch=[64, 64])"
+
+MountainCarContinuous-v0:
+  policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
+  learning_rate: 0.001
+  buffer_size: 100000
+  batch_size: 64
+  learning_starts: 1000
+  tau: 0.005
+  n_timesteps: 100000
+  gamma: 0.99
+  exploration_std: 0.5
+  policy_kwargs: "dict(net_arch=[64, 64])"

@@ -1,0 +1,59 @@
+# Thesis mode (online SGD, one update per step, no replay, no target networks): Critic Actor Improvement (cai; cai-var.yml is CACLA+Var).
+# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
+
+ThesisTracking-v0:
+  policy: MlpPolicy
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 100000
+  gamma: 0.95
+  exploration_std: 0.1
+  learning_rate: lin_0.03  # tuned for CAI, seeds 100-101
+  policy_kwargs: "dict(net_arch=[64])"
+
+ThesisTrackingObstacle-v0:
+  policy: MlpPolicy
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 100000
+  gamma: 0.95
+  exploration_std: 0.1
+  learning_rate: lin_0.03
+  policy_kwargs: "dict(net_arch=[64])"
+
+ThesisCartPole-v0:
+  policy: MlpPolicy
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 100000
+  gamma: 0.99
+  exploration_std: 0.3  # tuned for CAI, seeds 100-101
+  learning_rate: 0.01
+  policy_kwargs: "dict(net_arch=[64])"
+  env_kwargs:
+    reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps
+
+Pendulum-v1:
+  policy: MlpPolicy
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 50000
+  gamma: 0.95
+  exploration_std: 0.2
+  learning_rate: lin_0.01
+  policy_kwargs: "dict(net_arch=[64])"
+
+MountainCarContinuous-v0:
+  policy: MlpPolicy
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 100000
+  gamma: 0.99
+  exploration_std: 0.5
+  learning_rate: 0.01
+  policy_kwargs: "dict(net_arch=[64])"

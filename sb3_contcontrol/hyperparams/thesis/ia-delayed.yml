@@ -1,0 +1,69 @@
+# Thesis mode (online SGD, one update per step, no replay, no target networks): Interpolating Actors delayed (ia-delayed).
+# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
+
+ThesisTracking-v0:
+  policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 100000
+  gamma: 0.95
+  exploration_std: 0.1
+  learning_rate: lin_0.03
+  actor_learning_rate: 0.001  # tuned for IA, seed 100
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
+
+ThesisTrackingObstacle-v0:
+  policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 100000
+  gamma: 0.95
+  exploration_std: 0.1
+  learning_rate: lin_0.03
+  actor_learning_rate: 0.001
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
+
+ThesisCartPole-v0:
+  policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 100000
+  gamma: 0.99
+  exploration_std: 0.3
+  learning_rate: 0.01
+  actor_learning_rate: 0.001  # tuned for IA, seed 100
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
+  env_kwargs:
+    reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps
+
+Pendulum-v1:
+  policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 50000
+  gamma: 0.95
+  exploration_std: 0.2
+  learning_rate: lin_0.01
+  actor_learning_rate: 0.001
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
+
+MountainCarContinuous-v0:
+  policy: MlpPolicy
+  actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
+  online: true
+  learning_starts: 0
+  tau: null
+  n_timesteps: 100000
+  gamma: 0.99
+  exploration_std: 0.5
+  learning_rate: 0.01
+  actor_learning_rate: 0.001
+  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"

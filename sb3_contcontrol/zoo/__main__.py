@@ -1,0 +1,112 @@
+"""``python -m sb3_contcontrol.zoo {train,enjoy,record_video} ...``: rl-zoo3's scripts with the
+thesis's seven methods registered and their shipped hyperparameter files as the default.
+
+Every option of the zoo's scripts works as documented by rl-zoo3. This front adds one to
+``train``: ``--mode thesis`` (the default: online SGD, as in the thesis) or ``--mode replay``
+picks which shipped file is read when ``--conf-file`` is not given.
+"""
+
+import argparse
+import runpy
+import sys
+
+from rl_zoo3.utils import ALGOS, StoreDict
+
+from sb3_contcontrol.zoo import ALGORITHMS, THESIS_ALGOS, ConfigError, build_model, register
+from sb3_contcontrol.zoo.config import MODES, config_file, load_entry
+
+SCRIPTS = ("train", "enjoy", "record_video")
+USAGE = f"usage: python -m sb3_contcontrol.zoo {{{','.join(SCRIPTS)}}} [rl-zoo3's options]"
+
+
+def _fail(message: str) -> None:
+    print(f"error: {message}", file=sys.stderr)
+    raise SystemExit(2)
+
+
+def _front_parser() -> argparse.ArgumentParser:
+    """The few options this front reads itself; everything else goes to the zoo untouched."""
+    parser = argparse.ArgumentParser(add_help=False, allow_abbrev=False)
+    parser.add_argument("--algo", default="ppo")
+    parser.add_argument("--env", default="CartPole-v1")
+    parser.add_argument("--mode", default=None)
+    parser.add_argument("-conf", "--conf-file", default=None)
+    parser.add_argument("-params", "--hyperparams", nargs="+", action=StoreDict, default=None)
+    parser.add_argument("-optimize", "--optimize-hyperparameters", action="store_true")
+    parser.add_argument("--trial-id", type=int, default=None)
+    parser.add_argument("-h", "--help", action="store_true")
+    return parser
+
+
+def _check_algo(algo: str) -> None:
+    if algo not in ALGOS:
+        _fail(
+            f"unknown --algo {algo!r}: the thesis's methods are {', '.join(THESIS_ALGOS)} "
+            f"(rl-zoo3's own: {', '.join(name for name in ALGOS if name not in ALGORITHMS)})"
+        )
+
+
+def train(argv: list[str]) -> None:
+    front, _ = _front_parser().parse_known_args(argv)
+    # The zoo's own options, without this front's --mode.
+    zoo_argv = list(argv)
+    if "--mode" in zoo_argv:
+        at = zoo_argv.index("--mode")
+        del zoo_argv[at : at + 2]
+    if not front.help:
+        _check_algo(front.algo)
+        if front.mode is not None and front.mode not in MODES:
+            _fail(f"--mode {front.mode!r} is unknown: expected one of {', '.join(MODES)}")
+        if front.algo in ALGORITHMS:
+            if front.conf_file is not None and front.mode is not None:
+                _fail("--mode picks a shipped file: give either --mode or --conf-file, not both")
+            if front.conf_file is None:
+                front.conf_file = str(config_file(front.algo, front.mode or "thesis"))
+                zoo_argv += ["--conf-file", front.conf_file]
+            import sb3_contcontrol  # noqa: F401  (registers the envs before the zoo looks them up)
+
+            try:
+                entry = {**load_entry(front.conf_file, front.env), **(front.hyperparams or {})}
+                register(online=bool(entry.get("online", False)), exploration=entry.get("exploration", "gaussian"))
+                if front.trial_id is None:
+                    # Build the model once, so a bad file or key stops here, before any training.
+                    model, _ = build_model(front.algo, front.env, front.conf_file, hyperparams=front.hyperparams)
+                    model.env.close()
+            except ConfigError as error:
+                _fail(str(error))
+    from rl_zoo3.train import train as zoo_train
+
+    sys.argv = ["python -m sb3_contcontrol.zoo train", *zoo_argv]
+    zoo_train()
+
+
+def enjoy(argv: list[str]) -> None:
+    from rl_zoo3.enjoy import enjoy as zoo_enjoy
+
+    front, _ = _front_parser().parse_known_args(argv)
+    if not front.help:
+        _check_algo(front.algo)
+    sys.argv = ["python -m sb3_contcontrol.zoo enjoy", *argv]
+    zoo_enjoy()
+
+
+def record_video(argv: list[str]) -> None:
+    front, _ = _front_parser().parse_known_args(argv)
+    if not front.help:
+        _check_algo(front.algo)
+    sys.argv = ["python -m sb3_contcontrol.zoo record_video", *argv]
+    runpy.run_module("rl_zoo3.record_video", run_name="__main__")  # a script without a main function
+
+
+def main(argv: list[str] | None = None) -> None:
+    argv = sys.argv[1:] if argv is None else argv
+    if not argv or argv[0] not in SCRIPTS:
+        _fail(f"expected a script name, one of {', '.join(SCRIPTS)}\n{USAGE}")
+    import sb3_contcontrol  # noqa: F401  (registers the thesis's envs)
+
+    register()
+    {"train": train, "enjoy": enjoy, "record_video": record_video}[argv[0]](argv[1:])
+
+
+if __name__ == "__main__":
+    main()

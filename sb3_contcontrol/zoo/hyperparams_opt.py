@@ -1,0 +1,113 @@
+"""Optuna samplers for the thesis's methods, in rl-zoo3's shape.
+
+A sampler suggests raw values (``trial.suggest_*``) and returns ``convert_params(trial.params)``;
+the converter turns a trial's raw values into constructor keywords, which is what rl-zoo3's
+``--trial-id`` uses to train from a finished trial. The search spaces (README, "With rl-zoo3"):
+
+every method
+    α (``learning_rate``), log-uniform; thesis mode [1e-3, 0.1] (plain SGD), replay mode
+    [1e-5, 3e-3] (Adam); constant or decaying linearly to 0 (``lr_schedule``)
+    γ = 1 - ``one_minus_gamma``, ``one_minus_gamma`` log-uniform in [0.005, 0.2]
+    Gaussian exploration: σ (``exploration_std``) log-uniform in [0.03, 0.5];
+    ε-greedy instead: ``exploration_final_eps`` log-uniform in [0.001, 0.1] and
+    ``exploration_fraction`` in [0.1, 1] (ε decays exponentially from 1)
+    ``net_arch``: one of [32], [64], [128], [64, 64] (thesis mode) or [64, 64], [256, 256],
+    [400, 300] (replay mode)
+    ``reward_scale`` log-uniform in [0.1, 300] (the value scale, see README)
+    replay mode: ``batch_size`` 2^5 .. 2^9, ``tau`` log-uniform in [0.001, 0.05]
+the methods with an actor (all but Wire Fitting)
+    β/α (``actor_rate_ratio``) log-uniform in [0.01, 1]; β follows α's schedule
+CACLA+Var
+    ``variance_rate`` (β_v) log-uniform in [1e-4, 0.1]
+Wire Fitting
+    ``n_wires`` in 3 .. 15, ``smoothing`` (c) log-uniform in [1e-3, 1]
+Interpolating Actors
+    ``interpolation_points`` in 2 .. 7, ``weight_function`` exp or square,
+    ``actor_rule`` normalized (eq. 3.7) or gradient (eq. 3.6)
+
+The sampled ``policy_kwargs`` replace the file's, as everywhere in rl-zoo3.
+"""
+
+from collections.abc import Callable
+from functools import partial
+from typing import Any
+
+import optuna
+
+NET_ARCHS = {
+    "32": [32],
+    "64": [64],
+    "128": [128],
+    "64x64": [64, 64],
+    "256x256": [256, 256],
+    "400x300": [400, 300],
+}
+THESIS_NET_ARCHS = ("32", "64", "128", "64x64")
+REPLAY_NET_ARCHS = ("64x64", "256x256", "400x300")
+
+
+def convert_params(params: dict[str, Any]) -> dict[str, Any]:
+    """A trial's raw values (``trial.params``) as constructor keywords."""
+    params = dict(params)
+    hyperparams: dict[str, Any] = {}
+    linear = params.pop("lr_schedule", "constant") == "linear"
+    learning_rate = params.pop("learning_rate")
+    hyperparams["learning_rate"] = f"lin_{learning_rate}" if linear else learning_rate
+    if "actor_rate_ratio" in params:
+        actor_learning_rate = learning_rate * params.pop("actor_rate_ratio")
+        hyperparams["actor_learning_rate"] = f"lin_{actor_learning_rate}" if linear else actor_learning_rate
+    hyperparams["gamma"] = 1 - params.pop("one_minus_gamma")
+    if "batch_size_pow" in params:
+        hyperparams["batch_size"] = 2 ** params.pop("batch_size_pow")
+    policy_kwargs: dict[str, Any] = {"net_arch": NET_ARCHS[params.pop("net_arch")]}
+    for name in ("n_wires", "smoothing", "interpolation_points", "weight_function"):
+        if name in params:
+            policy_kwargs[name] = params.pop(name)
+    hyperparams["policy_kwargs"] = policy_kwargs
+    hyperparams.update(params)  # exploration_std or the ε schedule, reward_scale, tau, variance_rate, actor_rule
+    return hyperparams
+
+
+def sample_params(
+    trial: optuna.Trial,
+    n_actions: int,
+    n_envs: int,
+    additional_args: dict,
+    algo: str = "cai",
+    online: bool = True,
+    exploration: str | None = "gaussian",
+) -> dict[str, Any]:
+    """rl-zoo3's sampler signature; ``algo``, ``online`` and ``exploration`` are bound by :func:`samplers`."""
+    if online:
+        trial.suggest_float("learning_rate", 1e-3, 0.1, log=True)
+    else:
+        trial.suggest_float("learning_rate", 1e-5, 3e-3, log=True)
+    trial.suggest_categorical("lr_schedule", ["constant", "linear"])
+    if algo != "wf":
+        trial.suggest_float("actor_rate_ratio", 0.01, 1.0, log=True)
+    trial.suggest_float("one_minus_gamma", 0.005, 0.2, log=True)
+    if exploration == "gaussian":
+        trial.suggest_float("exploration_std", 0.03, 0.5, log=True)
+    elif exploration == "epsilon_greedy":
+        trial.suggest_float("exploration_final_eps", 0.001, 0.1, log=True)
+        trial.suggest_float("exploration_fraction", 0.1, 1.0)
+    trial.suggest_categorical("net_arch", list(THESIS_NET_ARCHS if online else REPLAY_NET_ARCHS))
+    trial.suggest_float("reward_scale", 0.1, 300.0, log=True)
+    if not online:
+        trial.suggest_int("batch_size_pow", 5, 9)
+        trial.suggest_float("tau", 0.001, 0.05, log=True)
+    if algo == "cai-var":
+        trial.suggest_float("variance_rate", 1e-4, 0.1, log=True)
+    if algo == "wf":
+        trial.suggest_int("n_wires", 3, 15)
+        trial.suggest_float("smoothing", 1e-3, 1.0, log=True)
+    if algo in ("ia", "ia-delayed"):
+        trial.suggest_int("interpolation_points", 2, 7)
+        trial.suggest_categorical("weight_function", ["exp", "square"])
+        trial.suggest_categorical("actor_rule", ["normalized", "gradient"])
+    return convert_params(trial.params)
+
+
+def sampler(algo: str, online: bool = True, exploration: str | None = "gaussian") -> Callable[..., dict[str, Any]]:
+    """The sampler of one algorithm name, for one mode and exploration (rl-zoo3 passes neither)."""
+    return partial(sample_params, algo=algo, online=online, exploration=exploration)
