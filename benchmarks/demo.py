@@ -2,9 +2,8 @@
 
 Prints the reference controllers' scores on the three tasks, then trains CAI in thesis mode
 (online SGD, Gaussian exploration) on ThesisTracking-v0 and on ThesisCartPole-v0, and scores
-its greedy policy on the same evaluation episodes. The cart pole is trained on the spec's
-failure signal scaled by 100 (``ScaleReward``), with which plain SGD learns it; see README.md
-for why the scale matters. Takes about a minute on two cores.
+its greedy policy on the same evaluation episodes, with the shipped thesis-mode settings
+(``sb3_contcontrol/hyperparams/thesis/cai.yml``). Takes about a minute on two cores.
 """
 
 import argparse
@@ -27,13 +26,11 @@ def print_reference_scores(n_episodes: int) -> None:
 
 def print_cai_learning(steps: int, n_episodes: int) -> None:
     print(f"\nCAI, thesis mode, {steps} steps, seed 0; greedy policy on {n_episodes} evaluation episodes")
-    runs = [("ThesisTracking-v0", None), ("ThesisCartPole-v0", {"reward_scale": 100})]
-    for env_id, overrides in runs:
+    for env_id in ("ThesisTracking-v0", "ThesisCartPole-v0"):
         start = time.perf_counter()
-        record = run_one("CAI", env_id, 0, steps, n_episodes, overrides=overrides)
+        record = run_one("CAI", env_id, 0, steps, n_episodes)
         curve = ", ".join(f"{score:.2f}" for _, score in record["curve"])
-        trained_on = f" (trained with {overrides})" if overrides else ""
-        print(f"\n{env_id}{trained_on}: {score_unit(env_id)}")
+        print(f"\n{env_id}: {score_unit(env_id)}")
         print(f"  learning curve   {curve}")
         print(f"  final            {record['final_score']:9.3f}  ({time.perf_counter() - start:.0f} s)")
 

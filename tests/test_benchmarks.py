@@ -16,21 +16,26 @@ def test_run_one_records_a_learning_curve():
     assert -10 < record["final_score"] < 0
 
 
-def test_cart_pole_survival_training_is_scored_in_balanced_steps():
-    record = learning.run_one("ADHDP-delayed", "ThesisCartPole-v0", 0, 200, 1, env_kwargs={"reward_mode": "survival"})
-    assert record["overrides"] == {"env": {"reward_mode": "survival"}}
+def test_cart_pole_training_reward_is_the_files_and_the_score_balanced_steps():
+    model = learning.build_model("ADHDP-delayed", "ThesisCartPole-v0", 0)
+    assert model.get_env().envs[0].unwrapped.reward_mode == "survival"  # the shipped file's env_kwargs
+    overrides = {"env_kwargs": {"reward_mode": "failure"}}
+    record = learning.run_one("ADHDP-delayed", "ThesisCartPole-v0", 0, 200, 1, overrides=overrides)
+    assert record["overrides"] == overrides and record["settings"]["env_kwargs"] == {"reward_mode": "failure"}
     assert 0 <= record["final_score"] <= 1000
     assert record["solved"] == (record["final_score"] >= 1000)
 
 
-def test_reward_scale_wraps_the_training_env_only():
+def test_reward_scale_is_the_algorithms_and_a_wrapper_still_works():
     from sb3_contcontrol.envs import ScaleReward
 
     model = learning.build_model("CAI", "ThesisCartPole-v0", 0, {"reward_scale": 100})
-    wrapped = model.get_env().envs[0]
+    assert model.reward_scale == 100.0
+    wrapper = {"env_wrapper": [{"sb3_contcontrol.envs.ScaleReward": {"scale": 10}}]}
+    wrapped = learning.build_model("CAI", "ThesisCartPole-v0", 0, wrapper).get_env().envs[0]
     while not isinstance(wrapped, ScaleReward):
         wrapped = wrapped.env
-    assert wrapped.scale == 100.0
+    assert wrapped.scale == 10.0
     record = learning.run_one("CAI", "ThesisCartPole-v0", 0, 200, 1, overrides={"reward_scale": 100})
     assert record["settings"]["reward_scale"] == 100
     assert 0 <= record["final_score"] <= 1000  # still scored in balanced steps on the unwrapped task
@@ -49,10 +54,13 @@ def test_learning_main_skips_finished_runs(tmp_path, monkeypatch, capsys):
     assert {json.loads(line)["seed"] for line in out.read_text().splitlines()} == {0, 1}
 
 
-def test_learning_schedule_notation():
-    schedule = learning.parse_schedule("lin_0.01")
-    assert schedule(1.0) == pytest.approx(0.01) and schedule(0.0) == pytest.approx(0.0)
-    assert learning.parse_schedule(0.5) == 0.5
+def test_learning_main_refuses_a_bad_key_before_any_run(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "runs.jsonl"
+    argv = ["learning", "--methods", "CAI", "--tasks", "ThesisTracking-v0", "--set", "gamma=3", "--out", str(out)]
+    monkeypatch.setattr(sys, "argv", argv)
+    with pytest.raises(SystemExit) as exit_:
+        learning.main()
+    assert exit_.value.code == 2 and "gamma" in capsys.readouterr().err and not out.exists()
 
 
 def test_reference_scores_are_those_of_the_controllers():
@@ -62,7 +70,10 @@ def test_reference_scores_are_those_of_the_controllers():
 
 @pytest.mark.parametrize("method", ["WF", "IA", "IA-delayed"])
 def test_new_methods_run_in_the_learning_benchmark(method):
-    overrides = {"n_wires": 4} if method == "WF" else {"interpolation_points": 5}
+    policy_kwargs = (
+        "dict(net_arch=[64], n_wires=4)" if method == "WF" else "dict(net_arch=[64], interpolation_points=5)"
+    )
+    overrides = {"policy_kwargs": policy_kwargs}
     record = learning.run_one(method, "ThesisTracking-v0", seed=0, steps=200, eval_episodes=1, overrides=overrides)
     assert record["failed"] is None and len(record["curve"]) == 10
     model = learning.build_model(method, "ThesisTracking-v0", 0, overrides)

@@ -88,3 +88,12 @@ def test_exponential_schedule_rejects_bad_values(kwargs, name):
 def test_delayed_actor_updates_rejects_bad_values():
     with pytest.raises(ValueError, match="final_skip"):
         DelayedActorUpdates(final_skip=1.5)
+
+
+def test_rates_take_the_zoos_linear_notation():
+    model = CAI("MlpPolicy", "ThesisTracking-v0", learning_rate="lin_0.01", actor_learning_rate="lin_0.002")
+    assert model.lr_schedule(1.0) == pytest.approx(0.01) and model.lr_schedule(0.5) == pytest.approx(0.005)
+    assert model.actor_lr_schedule(0.25) == pytest.approx(0.0005) and model.actor_lr_schedule(0.0) == 0.0
+    for name, value in (("learning_rate", "exp_0.01"), ("actor_learning_rate", "lin_-1"), ("learning_rate", "lin_")):
+        with pytest.raises(ValueError, match=f"{name}=.*lin_<initial value>"):
+            CAI("MlpPolicy", "ThesisTracking-v0", **{name: value})

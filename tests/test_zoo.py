@@ -1,0 +1,254 @@
+"""rl-zoo3: the entry point trains, tunes, enjoys and records from the shipped files; the zoo and
+the harness build the same model; bad input stops before training with a clear message."""
+
+import argparse
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import optuna
+import pytest
+import torch as th
+import yaml
+
+from benchmarks import harness
+from benchmarks.configs import THESIS_METHODS, build_grid
+from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates, InterpolatingActors, WireFitting
+from sb3_contcontrol.zoo import ALGORITHMS, THESIS_ALGOS, build_model, register
+from sb3_contcontrol.zoo.__main__ import main
+from sb3_contcontrol.zoo.config import HYPERPARAMS, MODES, config_file, load_yaml
+from sb3_contcontrol.zoo.hyperparams_opt import convert_params, sampler
+
+
+@pytest.fixture
+def in_tmp(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
+def zoo(*argv):
+    main([str(arg) for arg in argv])
+
+
+# ---- names ---------------------------------------------------------------------------------
+
+
+def test_the_seven_names_map_to_their_classes_and_files():
+    assert THESIS_ALGOS == ("wf", "adhdp", "adhdp-delayed", "ia", "ia-delayed", "cai", "cai-var")
+    classes = {"wf": WireFitting, "adhdp": ADHDP, "ia": InterpolatingActors, "cai": CAI}
+    for algo in THESIS_ALGOS:
+        assert ALGORITHMS[algo] is classes[algo.split("-")[0]]
+        for mode in MODES:
+            assert config_file(algo, mode).is_file()
+    assert sorted(THESIS_METHODS.values()) == sorted(THESIS_ALGOS)  # the harness's names are the zoo's
+
+
+def test_each_variant_is_one_line_of_its_file():
+    for mode in MODES:
+        for algo, line in (("adhdp-delayed", "actor_update_probability"), ("ia-delayed", "actor_update_probability")):
+            base, variant = load_yaml(config_file(algo.split("-")[0], mode)), load_yaml(config_file(algo, mode))
+            for env_id, entry in variant.items():
+                assert entry[line] == "delayed"
+                assert {k: v for k, v in entry.items() if k != line} == base[env_id]
+        variant, base = load_yaml(config_file("cai-var", mode)), load_yaml(config_file("cai", mode))
+        for env_id, entry in variant.items():
+            assert entry["variance"] is True and {k: v for k, v in entry.items() if k != "variance"} == base[env_id]
+
+
+def test_delayed_is_accepted_wherever_a_probability_is():
+    model, _ = build_model("adhdp-delayed", "ThesisTracking-v0")
+    assert isinstance(model.actor_update_probability, DelayedActorUpdates)
+    model = ADHDP("MlpPolicy", "ThesisTracking-v0", actor_update_probability="delayed")
+    assert isinstance(model.actor_update_probability, DelayedActorUpdates)
+    assert model.actor_update_schedule(1.0) == pytest.approx(0.0) and model.actor_update_schedule(0.0) > 0.98
+    with pytest.raises(ValueError, match="actor_update_probability.*'delayed'"):
+        ADHDP("MlpPolicy", "ThesisTracking-v0", actor_update_probability="later")
+
+
+# ---- train, enjoy, record_video ------------------------------------------------------------
+
+
+def test_train_writes_the_zoo_log_folder_from_the_shipped_file(in_tmp):
+    zoo("train", "--algo", "cai", "--env", "ThesisCartPole-v0", "-n", 400, "--eval-freq", 200, "--eval-episodes", 1,
+        "--seed", 0, "-f", "logs", "-tb", "tb")  # fmt: skip
+    run = in_tmp / "logs" / "cai" / "ThesisCartPole-v0_1"
+    assert (run / "ThesisCartPole-v0.zip").is_file()
+    evaluations = np.load(run / "evaluations.npz")
+    assert list(evaluations["timesteps"]) == [200, 400]
+    config = dict(yaml.unsafe_load((run / "ThesisCartPole-v0" / "config.yml").read_text()))
+    shipped = load_yaml(config_file("cai"))["ThesisCartPole-v0"]
+    assert {key: config[key] for key in shipped} == shipped  # thesis mode, no --conf-file needed
+    assert any((in_tmp / "tb" / "ThesisCartPole-v0").iterdir())
+
+    model = CAI.load(run / "ThesisCartPole-v0.zip")
+    assert model.online and model.num_timesteps == 400
+
+    zoo("enjoy", "--algo", "cai", "--env", "ThesisCartPole-v0", "-f", "logs", "-n", 300, "--no-render")
+    zoo("record_video", "--algo", "cai", "--env", "ThesisCartPole-v0", "-f", "logs", "-n", 50)
+    videos = list((run / "videos").glob("*.mp4"))
+    assert videos and videos[0].stat().st_size > 1000
+
+
+def test_mode_replay_and_params_select_what_is_trained(in_tmp):
+    zoo("train", "--algo", "adhdp", "--env", "ThesisTracking-v0", "--mode", "replay", "-n", 300, "--eval-freq", -1,
+        "-params", "learning_starts:100", "actor_update_probability:'delayed'",
+        "actor_learning_rate:'lin_0.0005'")  # fmt: skip
+    model = ADHDP.load(in_tmp / "logs" / "adhdp" / "ThesisTracking-v0_1" / "ThesisTracking-v0.zip")
+    assert not model.online and model.learning_starts == 100 and model.batch_size == 64  # replay/adhdp.yml
+    assert isinstance(model.actor_update_probability, DelayedActorUpdates)
+
+
+def test_a_tiny_study_tunes_and_its_trial_trains(in_tmp):
+    storage = in_tmp / "study.log"
+    zoo("train", "--algo", "ia", "--env", "ThesisTracking-v0", "-optimize", "--n-trials", 2, "-n", 300,
+        "--n-evaluations", 2, "--eval-episodes", 1, "--seed", 100, "--storage", storage, "--study-name", "tiny",
+        "--no-optim-plots")  # fmt: skip
+    study = optuna.load_study(
+        study_name="tiny",
+        storage=optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(storage))),
+    )
+    assert len(study.trials) == 2
+    assert {"learning_rate", "actor_rate_ratio", "interpolation_points", "actor_rule", "reward_scale"} <= set(
+        study.trials[0].params
+    )
+    assert list((in_tmp / "logs" / "ia").glob("report_ThesisTracking-v0_*.csv"))  # the zoo's report
+    zoo("train", "--algo", "ia", "--env", "ThesisTracking-v0", "-n", 200, "--eval-freq", -1, "--storage", storage,
+        "--study-name", "tiny", "--trial-id", 1)  # fmt: skip
+    (saved,) = (in_tmp / "logs" / "ia").glob("ThesisTracking-v0_*/ThesisTracking-v0.zip")  # the study made _1
+    model = InterpolatingActors.load(saved)
+    assert model.gamma == pytest.approx(1 - study.trials[1].params["one_minus_gamma"])
+    assert model.reward_scale == pytest.approx(study.trials[1].params["reward_scale"])
+
+
+@pytest.mark.parametrize("algo", THESIS_ALGOS)
+@pytest.mark.parametrize("online, exploration", [(True, "gaussian"), (False, "epsilon_greedy")])
+def test_samplers_give_keywords_the_algorithm_takes(algo, online, exploration):
+    trial = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=1)).ask()
+    sampled = sampler(algo, online, exploration)(trial, 1, 1, {})
+    assert convert_params(trial.params) == sampled  # what --trial-id rebuilds
+    if algo != "wf":
+        assert sampled["actor_learning_rate"] != sampled["learning_rate"] or trial.params["actor_rate_ratio"] == 1
+    mode = "thesis" if online else "replay"
+    model, _ = build_model(
+        algo, "ThesisTracking-v0", config_file(algo, mode), hyperparams={**sampled, "exploration": exploration}
+    )
+    model.learn(20)
+
+
+# ---- one source of truth --------------------------------------------------------------------
+
+
+def shipped_entries():
+    for path in sorted(HYPERPARAMS.glob("*/*.yml")):
+        for env_id in load_yaml(path):
+            yield pytest.param(path, env_id, id=f"{path.parent.name}/{path.stem}/{env_id}")
+
+
+def zoo_model(algo, env_id, path, overrides, log_folder):
+    """What ``rl_zoo3.train`` builds: ExperimentManager.setup_experiment, as its train() calls it."""
+    from rl_zoo3.exp_manager import ExperimentManager
+
+    manager = ExperimentManager(
+        argparse.Namespace(), algo, env_id, str(log_folder), n_timesteps=500, eval_freq=-1,
+        hyperparams=overrides, seed=3, verbose=0, config=str(path),
+    )  # fmt: skip
+    model, _ = manager.setup_experiment()
+    return model
+
+
+@pytest.mark.parametrize("path, env_id", list(shipped_entries()))
+def test_zoo_and_harness_build_the_same_model(path, env_id, tmp_path):
+    mode, algo = path.parent.name, path.stem
+    method = next(name for name, zoo_name in {**THESIS_METHODS, "DDPG": "ddpg", "TD3": "td3", "TQC": "tqc"}.items()
+                  if zoo_name == algo)  # fmt: skip
+    (spec,) = [
+        spec
+        for spec in build_grid("full", seeds=1, methods=[method], tasks=[env_id], steps=500)
+        if spec.exploration in (None, "gaussian") and spec.mode in (None, mode)
+    ]
+    # Replay mode: learn within the 500 steps, so the updates are compared and not only the start.
+    overrides = {"learning_starts": 250} if spec.hyperparams.get("learning_starts", 0) > 250 else {}
+    if spec.exploration is not None:
+        overrides["exploration"] = spec.exploration
+    # Each side is built (which seeds every generator with 3) and trained before the other is built.
+    zoo_side = zoo_model(algo, env_id, path, overrides, tmp_path / "logs").learn(500)
+    harness_side = harness.make_model(replace(spec, seed=3, hyperparams={**spec.hyperparams, **overrides})).learn(500)
+    assert type(zoo_side) is type(harness_side)
+    zoo_parameters = list(zoo_side.policy.state_dict().items())
+    harness_parameters = list(harness_side.policy.state_dict().items())
+    assert [name for name, _ in zoo_parameters] == [name for name, _ in harness_parameters]
+    for (name, a), (_, b) in zip(zoo_parameters, harness_parameters, strict=True):
+        assert th.equal(a, b), name
+    assert zoo_side.num_timesteps == harness_side.num_timesteps == 500
+
+
+def test_lin_schedule_on_the_actor_rate_is_supported_by_both(tmp_path):
+    overrides = {"actor_learning_rate": "lin_0.002"}
+    zoo_side = zoo_model("cai", "ThesisTracking-v0", config_file("cai"), overrides, tmp_path)
+    harness_side, _ = build_model("cai", "ThesisTracking-v0", hyperparams=overrides)
+    for model in (zoo_side, harness_side):
+        assert model.actor_lr_schedule(1.0) == pytest.approx(0.002) and model.actor_lr_schedule(0.25) == pytest.approx(
+            0.0005
+        )
+
+
+# ---- bad input -----------------------------------------------------------------------------
+
+
+def test_unknown_algo_exits_and_lists_the_seven_names(in_tmp, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        zoo("train", "--algo", "cacla", "--env", "ThesisCartPole-v0")
+    assert exit_.value.code == 2
+    message = capsys.readouterr().err
+    assert "cacla" in message and all(name in message for name in THESIS_ALGOS)
+
+
+@pytest.mark.parametrize(
+    "params, words",
+    [
+        (["gamma:2.0"], ["cai.yml", "ThesisCartPole-v0", "gamma"]),
+        (["exploration_stdd:0.1"], ["cai.yml", "ThesisCartPole-v0", "exploration_stdd"]),
+        (["learning_rate:'exp_0.1'"], ["cai.yml", "ThesisCartPole-v0", "learning_rate"]),
+        (["policy_kwargs:'dict(net_arch=[64], activation_fn=nn.Nope)'"], ["cai.yml", "policy_kwargs", "nn.Nope"]),
+    ],
+)
+def test_a_rejected_key_exits_2_before_training(in_tmp, capsys, params, words):
+    with pytest.raises(SystemExit) as exit_:
+        zoo("train", "--algo", "cai", "--env", "ThesisCartPole-v0", "-params", *params)
+    assert exit_.value.code == 2
+    message = capsys.readouterr().err
+    assert all(word in message for word in words), message
+    assert not (in_tmp / "logs").exists()  # nothing was started
+
+
+def test_a_malformed_file_exits_2_naming_it(in_tmp, capsys):
+    bad = in_tmp / "bad.yml"
+    bad.write_text("ThesisCartPole-v0:\n  gamma: [0.9\n")
+    missing = in_tmp / "other.yml"
+    missing.write_text("ThesisTracking-v0:\n  policy: MlpPolicy\n  n_timesteps: 10\n")
+    for path, words in ((bad, ["bad.yml", "malformed"]), (missing, ["other.yml", "ThesisCartPole-v0"])):
+        with pytest.raises(SystemExit) as exit_:
+            zoo("train", "--algo", "cai", "--env", "ThesisCartPole-v0", "--conf-file", path)
+        assert exit_.value.code == 2
+        message = capsys.readouterr().err
+        assert all(word in message for word in words), message
+    assert not (in_tmp / "logs").exists()
+
+
+def test_mode_and_conf_file_together_are_refused(in_tmp, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        zoo("train", "--algo", "cai", "--env", "ThesisCartPole-v0", "--mode", "replay", "--conf-file", "x.yml")
+    assert exit_.value.code == 2 and "--mode" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        zoo("train", "--algo", "cai", "--env", "ThesisCartPole-v0", "--mode", "online")
+
+
+def test_register_is_idempotent_and_adds_to_the_zoos_tables():
+    from rl_zoo3 import hyperparams_opt
+    from rl_zoo3.utils import ALGOS
+
+    register()
+    register(online=False)
+    assert all(ALGOS[name] is ALGORITHMS[name] for name in THESIS_ALGOS)
+    assert set(THESIS_ALGOS) <= set(hyperparams_opt.HYPERPARAMS_SAMPLER) & set(hyperparams_opt.HYPERPARAMS_CONVERTER)
+    assert "td3" in ALGOS and Path(config_file("td3")).parent.name == "baselines"
