@@ -103,6 +103,16 @@ def key(record: dict) -> tuple:
     )
 
 
+def planned_key(method: str, task: str, seed: int, steps: int, mode: str, overrides: dict | None) -> tuple:
+    """The :func:`key` that the record of this run will have."""
+    settings = json.loads(json.dumps(entry(method, task, overrides, mode), default=str))
+    mode_recorded = mode if method in THESIS_METHODS else None
+    return key(
+        {"method": method, "task": task, "seed": seed, "steps": steps, "mode": mode_recorded,
+         "overrides": overrides or {}, "settings": settings}
+    )  # fmt: skip
+
+
 def load(path: Path) -> list[dict]:
     if not path.exists():
         return []
@@ -176,11 +186,8 @@ def main() -> None:
             for task in args.tasks:
                 for method in args.methods:
                     build_model(method, task, 0, overrides, args.mode).env.close()  # a bad key stops here
-                    settings = json.loads(json.dumps(entry(method, task, overrides, args.mode), default=str))
-                    mode = args.mode if method in THESIS_METHODS else None
                     for seed in range(args.first_seed, args.first_seed + args.seeds):
-                        record = {"method": method, "task": task, "seed": seed, "steps": args.steps, "mode": mode}
-                        if key({**record, "overrides": overrides, "settings": settings}) not in done:
+                        if planned_key(method, task, seed, args.steps, args.mode, overrides) not in done:
                             todo.append((method, task, seed))
         except ConfigError as error:
             parser.exit(2, f"error: {error}\n")

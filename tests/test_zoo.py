@@ -75,6 +75,8 @@ def test_train_writes_the_zoo_log_folder_from_the_shipped_file(in_tmp):
     assert (run / "ThesisCartPole-v0.zip").is_file()
     evaluations = np.load(run / "evaluations.npz")
     assert list(evaluations["timesteps"]) == [200, 400]
+    # Evaluated on the file's env_kwargs (the survival reward, +1 a step), not the default failure signal.
+    assert evaluations["results"].min() >= 1 and np.array_equal(evaluations["results"], evaluations["ep_lengths"])
     config = dict(yaml.unsafe_load((run / "ThesisCartPole-v0" / "config.yml").read_text()))
     shipped = load_yaml(config_file("cai"))["ThesisCartPole-v0"]
     assert {key: config[key] for key in shipped} == shipped  # thesis mode, no --conf-file needed

@@ -5,12 +5,15 @@ from typing import Any, ClassVar
 import numpy as np
 import torch as th
 from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from stable_baselines3.common.utils import polyak_update
 from torch.nn import functional as F
 
 from sb3_contcontrol.adhdp.policies import ADHDPPolicy, MlpPolicy
 from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
 from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
+
+ACTOR_GRADIENTS = ("raw", "clipped", "straight_through")
 
 
 class ADHDP(ThesisOffPolicyAlgorithm):
@@ -22,10 +25,19 @@ class ADHDP(ThesisOffPolicyAlgorithm):
     - critic: descend ½ (r + γ (1 - done) Q(s', A(s')) - Q(s, a))², i.e. θ_Q ← θ_Q + α δ ∂Q(s, a)/∂θ_Q
     - actor (eq. 3.5): θ_A ← θ_A + β ∂Q(s, A(s))/∂A(s) · ∂A(s)/∂θ_A
 
-    A(s') in the target is clipped to [-1, 1], as an executed action would be; the actor's own
-    output is not, so it can drift outside the action range: the divergence the thesis describes.
-    Its remedy, the *delayed* version, updates the actor with a probability that grows over the
-    run: ``ADHDP(..., actor_update_probability=DelayedActorUpdates())``.
+    A(s') in the target is clipped to [-1, 1], as an executed action would be. Where the actor's
+    gradient is taken is ``actor_gradient``:
+
+    - ``"raw"`` (the thesis): ∂Q/∂a at A(s) itself. A linear actor's output can drift outside
+      the action range, where the critic has never seen an action: the divergence the thesis
+      describes.
+    - ``"clipped"``: the gradient of Q(s, clip(A(s))), zero for every dimension outside the range.
+    - ``"straight_through"``: ∂Q/∂a at clip(A(s)), the action executed, passed to A(s) as if the
+      clip were the identity, so an actor beyond a bound is pulled back when the critic prefers
+      the inside.
+
+    The thesis's remedy, the *delayed* version, updates the actor with a probability that grows
+    over the run: ``ADHDP(..., actor_update_probability="delayed")``.
 
     Its constructor is :class:`~sb3_contcontrol.common.off_policy.ThesisOffPolicyAlgorithm`'s,
     with the defaults below. Presets: ``ADHDP("MlpPolicy", env, **ADHDP.presets["thesis"])``
@@ -45,7 +57,9 @@ class ADHDP(ThesisOffPolicyAlgorithm):
     :param gradient_steps: gradient steps after each rollout (replay mode)
     :param exploration: ``"gaussian"`` (σ = ``exploration_std``), ``"epsilon_greedy"`` or None
     :param actor_update_probability: chance that an update moves the actor, or a schedule
-        (``DelayedActorUpdates()`` for the delayed version)
+        (``"delayed"`` or ``DelayedActorUpdates()`` for the delayed version)
+    :param actor_gradient: where ∂Q/∂a is taken: ``"raw"`` (at A(s), the thesis), ``"clipped"``
+        or ``"straight_through"`` (see above)
     :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``tensorboard_log``, ``seed``, ...)
     """
 
@@ -55,6 +69,31 @@ class ADHDP(ThesisOffPolicyAlgorithm):
         "replay": {**REPLAY_MODE, "learning_rate": 1e-3},
     }
     policy: ADHDPPolicy
+
+    def __init__(
+        self,
+        policy: str | type[ADHDPPolicy],
+        env: GymEnv | str,
+        learning_rate: float | str | Schedule = 1e-3,
+        actor_gradient: str = "raw",
+        _init_setup_model: bool = True,
+        **kwargs: Any,
+    ) -> None:
+        if actor_gradient not in ACTOR_GRADIENTS:
+            raise ValueError(f"actor_gradient={actor_gradient!r} is unknown: expected one of {ACTOR_GRADIENTS}")
+        super().__init__(policy, env, learning_rate, _init_setup_model=False, **kwargs)
+        self.actor_gradient = actor_gradient
+        if _init_setup_model:
+            self._setup_model()
+
+    def _policy_q(self, observations: th.Tensor) -> th.Tensor:
+        """Q(s, A(s)) as the actor climbs it: with A(s) raw, clipped, or clipped straight-through."""
+        actions = self.actor(observations)
+        if self.actor_gradient == "clipped":
+            actions = actions.clamp(-1.0, 1.0)
+        elif self.actor_gradient == "straight_through":
+            actions = actions + (actions.clamp(-1.0, 1.0) - actions).detach()
+        return self.critic(observations, actions)
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> None:
         if self.online:
@@ -127,9 +166,8 @@ class ADHDP(ThesisOffPolicyAlgorithm):
 
     def _actor_loss(self, observations: th.Tensor) -> th.Tensor:
         """Replay mode's actor loss (eq. 3.5): ascend Q(s, A(s)); only the actor's optimizer steps."""
-        return -self.critic(observations, self.actor(observations)).mean()
+        return -self._policy_q(observations).mean()
 
     def _actor_directions(self, observations: th.Tensor) -> tuple[th.Tensor, ...]:
         """Thesis mode's actor step direction (eq. 3.5), ∂Q(s, A(s))/∂A(s) · ∂A(s)/∂θ_A, summed over the envs."""
-        policy_q = self.critic(observations, self.actor(observations))
-        return th.autograd.grad(policy_q.sum(), self._actor_params)
+        return th.autograd.grad(self._policy_q(observations).sum(), self._actor_params)

@@ -17,6 +17,7 @@ from sb3_contcontrol.common.policies import ActorCriticPolicy
 from sb3_contcontrol.common.schedules import DelayedActorUpdates, ExponentialSchedule
 
 EXPLORATIONS = ("gaussian", "epsilon_greedy")
+EXPLORATION_CENTERS = ("clipped", "raw")
 
 SelfThesisAlgorithm = TypeVar("SelfThesisAlgorithm", bound="ThesisOffPolicyAlgorithm")
 
@@ -88,6 +89,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
     :param gradient_steps: gradient steps after each rollout (replay mode)
     :param exploration: ``"gaussian"``, ``"epsilon_greedy"`` or None
     :param exploration_std: σ of Gaussian exploration in the scaled action space (>= 0)
+    :param exploration_center: Gaussian noise is added to ``"clipped"`` clip(A(s)) (the default) or to
+        ``"raw"`` A(s), the actor's unclipped output; the sum is clipped either way
     :param exploration_initial_eps: ε at the start of the run, in (0, 1]
     :param exploration_final_eps: ε from ``exploration_fraction`` of the run on, in (0, 1]
     :param exploration_fraction: fraction of the run over which ε decays, in (0, 1]
@@ -128,6 +131,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         gradient_steps: int = 1,
         exploration: str | None = "gaussian",
         exploration_std: float = 0.1,
+        exploration_center: str = "clipped",
         exploration_initial_eps: float = 1.0,
         exploration_final_eps: float = 0.01,
         exploration_fraction: float = 1.0,
@@ -163,6 +167,10 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             )
         if exploration is not None and exploration not in EXPLORATIONS:
             raise ValueError(f"exploration={exploration!r} is unknown: expected one of {EXPLORATIONS} or None")
+        if exploration_center not in EXPLORATION_CENTERS:
+            raise ValueError(
+                f"exploration_center={exploration_center!r} is unknown: expected one of {EXPLORATION_CENTERS}"
+            )
         if not (isinstance(exploration_std, (int, float)) and math.isfinite(exploration_std) and exploration_std >= 0):
             raise ValueError(f"exploration_std={exploration_std!r} is out of range: expected a number >= 0")
         for name, value in (
@@ -207,6 +215,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         self.actor_learning_rate = actor_learning_rate
         self.exploration = exploration
         self.exploration_std = float(exploration_std)
+        self.exploration_center = exploration_center
         self.exploration_initial_eps = float(exploration_initial_eps)
         self.exploration_final_eps = float(exploration_final_eps)
         self.exploration_fraction = float(exploration_fraction)
@@ -291,7 +300,11 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             return super()._sample_action(learning_starts, action_noise, n_envs)
         observation = th.as_tensor(self._last_obs, device=self.device)
         with th.no_grad():
-            scaled_action = self.policy._predict(observation).cpu().numpy()
+            actor = getattr(self.policy, "actor", None)
+            if self.exploration_center == "raw" and actor is not None:
+                scaled_action = actor(observation).cpu().numpy()  # A(s), possibly outside [-1, 1]
+            else:
+                scaled_action = self.policy._predict(observation).cpu().numpy()  # clip(A(s))
         if self.exploration == "gaussian" and self.exploration_std > 0:
             scaled_action = scaled_action + np.random.normal(0.0, self.exploration_std, scaled_action.shape)
         elif self.exploration == "epsilon_greedy":

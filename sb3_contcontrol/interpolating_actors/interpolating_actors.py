@@ -58,6 +58,8 @@ class InterpolatingActors(ADHDP):
         min_target: float = 1e-6,
         **kwargs: Any,
     ) -> None:
+        if kwargs.get("actor_gradient", "raw") != "raw":
+            raise ValueError("actor_gradient does not apply: Interpolating Actors' action is always inside the range")
         if actor_rule not in ACTOR_RULES:
             raise ValueError(f"actor_rule={actor_rule!r} is unknown: expected one of {ACTOR_RULES}")
         if not (isinstance(min_target, (int, float)) and 0 < min_target < float("inf")):

@@ -32,6 +32,8 @@ def _front_parser() -> argparse.ArgumentParser:
     parser.add_argument("--mode", default=None)
     parser.add_argument("-conf", "--conf-file", default=None)
     parser.add_argument("-params", "--hyperparams", nargs="+", action=StoreDict, default=None)
+    parser.add_argument("--env-kwargs", nargs="+", action=StoreDict, default=None)
+    parser.add_argument("--eval-env-kwargs", nargs="+", action=StoreDict, default=None)
     parser.add_argument("-optimize", "--optimize-hyperparameters", action="store_true")
     parser.add_argument("--trial-id", type=int, default=None)
     parser.add_argument("-h", "--help", action="store_true")
@@ -68,6 +70,11 @@ def train(argv: list[str]) -> None:
             try:
                 entry = {**load_entry(front.conf_file, front.env), **(front.hyperparams or {})}
                 register(online=bool(entry.get("online", False)), exploration=entry.get("exploration", "gaussian"))
+                if entry.get("env_kwargs") and front.env_kwargs is None and front.eval_env_kwargs is None:
+                    # The zoo evaluates on the file's env_kwargs only when they come from the command
+                    # line; pass them on, so that evaluations (and Optuna) see the training task
+                    # (on the cart pole: the survival reward, i.e. balanced steps).
+                    zoo_argv += ["--eval-env-kwargs", *(f"{k}:{v!r}" for k, v in entry["env_kwargs"].items())]
                 if front.trial_id is None:
                     # Build the model once, so a bad file or key stops here, before any training.
                     model, _ = build_model(front.algo, front.env, front.conf_file, hyperparams=front.hyperparams)
