@@ -174,9 +174,9 @@ class ThesisCartPoleEnv(gym.Env):
 class SurvivalReward(gym.RewardWrapper):
     """+1 on every step, whatever the env's reward: ``reward_mode="survival"`` as a wrapper.
 
-    For configuration files that can name a wrapper but not an env keyword (rl-zoo3's
-    ``env_wrapper: [sb3_contcontrol.envs.SurvivalReward]``). Evaluation on the unwrapped task
-    still scores balanced steps.
+    For code that gets the env already made. A configuration file can also say
+    ``env_kwargs: {reward_mode: survival}`` (the shipped files do: then SB3's Monitor, and so
+    rl-zoo3's evaluations, see the survival reward; a wrapper sits outside the Monitor).
     """
 
     def reward(self, reward: SupportsFloat) -> float:

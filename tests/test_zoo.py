@@ -2,6 +2,7 @@
 the harness build the same model; bad input stops before training with a clear message."""
 
 import argparse
+import os
 from dataclasses import replace
 from pathlib import Path
 
@@ -114,12 +115,14 @@ def test_a_tiny_study_tunes_and_its_trial_trains(in_tmp):
         study.trials[0].params
     )
     assert list((in_tmp / "logs" / "ia").glob("report_ThesisTracking-v0_*.csv"))  # the zoo's report
-    zoo("train", "--algo", "ia", "--env", "ThesisTracking-v0", "-n", 200, "--eval-freq", -1, "--storage", storage,
-        "--study-name", "tiny", "--trial-id", 1)  # fmt: skip
-    (saved,) = (in_tmp / "logs" / "ia").glob("ThesisTracking-v0_*/ThesisTracking-v0.zip")  # the study made _1
-    model = InterpolatingActors.load(saved)
-    assert model.gamma == pytest.approx(1 - study.trials[1].params["one_minus_gamma"])
-    assert model.reward_scale == pytest.approx(study.trials[1].params["reward_scale"])
+    for trial_id, number in (("0", 0), ("best", study.best_trial.number)):  # the zoo itself skips trial 0
+        zoo("train", "--algo", "ia", "--env", "ThesisTracking-v0", "-n", 200, "--eval-freq", -1, "--storage", storage,
+            "--study-name", "tiny", "--trial-id", trial_id, "-params", "learning_starts:5")  # fmt: skip
+        saved = max((in_tmp / "logs" / "ia").glob("ThesisTracking-v0_*/ThesisTracking-v0.zip"), key=os.path.getmtime)
+        model = InterpolatingActors.load(saved)
+        assert model.gamma == pytest.approx(1 - study.trials[number].params["one_minus_gamma"])
+        assert model.reward_scale == pytest.approx(study.trials[number].params["reward_scale"])
+        assert model.learning_starts == 5  # the command's -params still apply
 
 
 @pytest.mark.parametrize("algo", THESIS_ALGOS)

@@ -1,9 +1,14 @@
 """``python -m sb3_contcontrol.zoo {train,enjoy,record_video} ...``: rl-zoo3's scripts with the
 thesis's seven methods registered and their shipped hyperparameter files as the default.
 
-Every option of the zoo's scripts works as documented by rl-zoo3. This front adds one to
-``train``: ``--mode thesis`` (the default: online SGD, as in the thesis) or ``--mode replay``
-picks which shipped file is read when ``--conf-file`` is not given.
+Every option of the zoo's scripts works as documented by rl-zoo3. This front adds to ``train``:
+
+- ``--mode thesis`` (the default: online SGD, as in the thesis) or ``--mode replay`` picks which
+  shipped file is read when ``--conf-file`` is not given;
+- ``--trial-id`` also takes ``best``, and any trial number (the zoo itself skips trial 0): the
+  trial's values are converted by the algorithm's converter and passed on as ``-params``;
+- the file's ``env_kwargs`` also shape the evaluation env (the zoo applies them only when they
+  come from the command line), so evaluations and Optuna score the task that is trained.
 """
 
 import argparse
@@ -35,7 +40,9 @@ def _front_parser() -> argparse.ArgumentParser:
     parser.add_argument("--env-kwargs", nargs="+", action=StoreDict, default=None)
     parser.add_argument("--eval-env-kwargs", nargs="+", action=StoreDict, default=None)
     parser.add_argument("-optimize", "--optimize-hyperparameters", action="store_true")
-    parser.add_argument("--trial-id", type=int, default=None)
+    parser.add_argument("--trial-id", default=None)
+    parser.add_argument("--storage", default=None)
+    parser.add_argument("--study-name", default=None)
     parser.add_argument("-h", "--help", action="store_true")
     return parser
 
@@ -48,13 +55,44 @@ def _check_algo(algo: str) -> None:
         )
 
 
+def _without(argv: list[str], flags: tuple[str, ...], values: str = "one") -> list[str]:
+    """``argv`` without ``flags`` and their values: ``"one"`` value, or ``"pairs"`` (StoreDict's key:value)."""
+    kept, at = [], 0
+    while at < len(argv):
+        if argv[at] in flags:
+            at += 1
+            if values == "one":
+                at += 1
+            else:
+                while at < len(argv) and ":" in argv[at] and not argv[at].startswith("--"):
+                    at += 1
+            continue
+        kept.append(argv[at])
+        at += 1
+    return kept
+
+
+def trial_hyperparams(storage: str, study_name: str, trial_id: str, algo: str) -> dict:
+    """A finished trial's values (its number, or ``best``) as the algorithm's keywords."""
+    import optuna
+    from rl_zoo3.hyperparams_opt import HYPERPARAMS_CONVERTER
+
+    if storage.endswith(".log"):
+        storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(storage))
+    try:
+        study = optuna.load_study(study_name=study_name, storage=storage)
+        trial = study.best_trial if trial_id == "best" else study.trials[int(trial_id)]
+    except (KeyError, ValueError, IndexError) as error:
+        raise ConfigError(f"--trial-id {trial_id!r} of study {study_name!r}: {error}") from error
+    return HYPERPARAMS_CONVERTER[algo](trial.params)
+
+
 def train(argv: list[str]) -> None:
     front, _ = _front_parser().parse_known_args(argv)
-    # The zoo's own options, without this front's --mode.
-    zoo_argv = list(argv)
-    if "--mode" in zoo_argv:
-        at = zoo_argv.index("--mode")
-        del zoo_argv[at : at + 2]
+    # The zoo's own options, without this front's --mode (and --trial-id, for the thesis's methods).
+    zoo_argv = _without(argv, ("--mode",))
+    if front.algo in ALGORITHMS:
+        zoo_argv = _without(zoo_argv, ("--trial-id",))
     if not front.help:
         _check_algo(front.algo)
         if front.mode is not None and front.mode not in MODES:
@@ -68,6 +106,13 @@ def train(argv: list[str]) -> None:
             import sb3_contcontrol  # noqa: F401  (registers the envs before the zoo looks them up)
 
             try:
+                if front.trial_id is not None:
+                    if front.storage is None or front.study_name is None:
+                        _fail("--trial-id needs --storage and --study-name")
+                    from_trial = trial_hyperparams(front.storage, front.study_name, front.trial_id, front.algo)
+                    front.hyperparams = {**from_trial, **(front.hyperparams or {})}
+                    zoo_argv = _without(zoo_argv, ("-params", "--hyperparams"), values="pairs")
+                    zoo_argv += ["-params", *(f"{k}:{v!r}" for k, v in front.hyperparams.items())]
                 entry = {**load_entry(front.conf_file, front.env), **(front.hyperparams or {})}
                 register(online=bool(entry.get("online", False)), exploration=entry.get("exploration", "gaussian"))
                 if entry.get("env_kwargs") and front.env_kwargs is None and front.eval_env_kwargs is None:
@@ -75,10 +120,9 @@ def train(argv: list[str]) -> None:
                     # line; pass them on, so that evaluations (and Optuna) see the training task
                     # (on the cart pole: the survival reward, i.e. balanced steps).
                     zoo_argv += ["--eval-env-kwargs", *(f"{k}:{v!r}" for k, v in entry["env_kwargs"].items())]
-                if front.trial_id is None:
-                    # Build the model once, so a bad file or key stops here, before any training.
-                    model, _ = build_model(front.algo, front.env, front.conf_file, hyperparams=front.hyperparams)
-                    model.env.close()
+                # Build the model once, so a bad file or key stops here, before any training.
+                model, _ = build_model(front.algo, front.env, front.conf_file, hyperparams=front.hyperparams)
+                model.env.close()
             except ConfigError as error:
                 _fail(str(error))
     from rl_zoo3.train import train as zoo_train
