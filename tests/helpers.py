@@ -35,3 +35,45 @@ def snapshot(module):
 
 def tensor(values):
     return th.as_tensor(np.asarray(values, dtype=np.float32)).reshape(1, -1)
+
+
+def replay_model(algorithm, transitions, learning_rate=0.05, **kwargs):
+    """A replay-mode model with plain SGD (so one step is θ - α ∇loss exactly) whose buffer holds
+    ``transitions``: (obs, action, reward, next_obs, done) tuples; minibatches sample only these."""
+    from stable_baselines3.common.logger import configure
+
+    policy_kwargs = {"optimizer_class": th.optim.SGD, **kwargs.pop("policy_kwargs", {})}
+    model = algorithm(
+        "MlpPolicy",
+        kwargs.pop("env", "ThesisCartPole-v0"),
+        learning_rate=learning_rate,
+        buffer_size=len(transitions),
+        learning_starts=0,
+        seed=0,
+        policy_kwargs=policy_kwargs,
+        **kwargs,
+    )
+    model.set_logger(configure(None, []))
+    for obs, action, reward, next_obs, done in transitions:
+        model.replay_buffer.add(
+            np.asarray([obs], dtype=np.float32),
+            np.asarray([next_obs], dtype=np.float32),
+            np.asarray([action], dtype=np.float32),
+            np.asarray([reward]),
+            np.asarray([done]),
+            [{}],
+        )
+    return model
+
+
+def shift_parameters(module, amount):
+    """Add N(0, amount²) noise to every parameter of ``module`` (to make a target network differ from its source)."""
+    generator = th.Generator().manual_seed(7)
+    with th.no_grad():
+        for parameter in module.parameters():
+            parameter.add_(amount * th.randn(parameter.shape, generator=generator))
+
+
+def output_layer(module):
+    """The last linear layer of a network."""
+    return [m for m in module.modules() if isinstance(m, th.nn.Linear)][-1]

@@ -1,8 +1,9 @@
 """ADHDP's learning rule (thesis 3.4.2, eq. 3.5) and its critic's target."""
 
 import numpy as np
+import pytest
 import torch as th
-from helpers import feed, online_model, snapshot, tensor
+from helpers import feed, online_model, output_layer, replay_model, shift_parameters, snapshot, tensor
 
 from sb3_contcontrol import ADHDP
 
@@ -92,3 +93,67 @@ def test_replay_mode_critic_target_uses_target_networks():
     assert no_targets.actor_target is None and no_targets.critic_target is None
     thesis = ADHDP("MlpPolicy", "ThesisCartPole-v0", **ADHDP.presets["thesis"])
     assert thesis.critic_target is None and thesis.online
+
+
+def push_actor_out_of_range(model, bias=3.0):
+    """A(s) ≈ bias for every state: outside the action range [-1, 1]."""
+    with th.no_grad():
+        layer = output_layer(model.actor)
+        layer.weight.mul_(0.01)
+        layer.bias.fill_(bias)
+
+
+@pytest.mark.parametrize("actor_gradient", ["raw", "clipped", "straight_through"])
+def test_actor_gradient_outside_the_range(actor_gradient):
+    model = online_model(ADHDP, learning_rate=0.02, actor_learning_rate=0.05, actor_gradient=actor_gradient)
+    push_actor_out_of_range(model)
+    actor_before = snapshot(model.actor)
+    feed(model, S, A, 0.2, S_NEXT)
+    model.train(1, 1)
+    policy_action = actor_before(tensor(S))
+    assert float(policy_action.detach()) > 2.5
+    # ∂Q/∂a at A(s) itself (the thesis), at clip(A(s)) = 1 (straight through), or zero (clipped).
+    at = {"raw": policy_action.detach(), "straight_through": th.ones_like(policy_action)}.get(actor_gradient)
+    for before, after in zip(actor_before.parameters(), model.actor.parameters(), strict=True):
+        if at is None:
+            assert th.equal(after, before)
+    if at is None:
+        return
+    action = at.clone().requires_grad_(True)
+    (dq_da,) = th.autograd.grad(model.critic(tensor(S), action), action)
+    steps = th.autograd.grad(policy_action, list(actor_before.parameters()), grad_outputs=dq_da)
+    for before, step, after in zip(actor_before.parameters(), steps, model.actor.parameters(), strict=True):
+        th.testing.assert_close(after, before + 0.05 * step)
+    assert any(not th.equal(a, b) for a, b in zip(actor_before.parameters(), model.actor.parameters(), strict=True))
+
+
+def test_bootstrap_action_is_clipped_in_the_target():
+    model = online_model(ADHDP, learning_rate=0.02, actor_update_probability=0.0)
+    push_actor_out_of_range(model)
+    critic_before = snapshot(model.critic)
+    target = 0.2 + model.gamma * q(model, S_NEXT, [1.0])  # Q(s', clip(A(s'))) with A(s') ≈ 3
+    assert abs(q(model, S_NEXT, [3.0]) - q(model, S_NEXT, [1.0])) > 1e-3
+    feed(model, S, A, 0.2, S_NEXT)
+    td_error = target - q(model, S, A)
+    model.train(1, 1)
+    critic_step(model, critic_before, td_error, 0.02)
+
+
+@pytest.mark.parametrize("done", [True, False])
+def test_replay_mode_target_uses_the_target_networks_clips_and_stops_at_terminals(done):
+    model = replay_model(ADHDP, [(S, A, 0.2, S_NEXT, done)], actor_update_probability=0.0)
+    with th.no_grad():
+        output_layer(model.actor_target).bias.fill_(3.0)  # A_target(s') ≈ 3, clipped to 1 in the target
+    shift_parameters(model.critic_target, 0.3)
+    with th.no_grad():
+        next_q = float(model.critic_target(tensor(S_NEXT), model.actor_target(tensor(S_NEXT)).clamp(-1, 1)))
+        unclipped = float(model.critic_target(tensor(S_NEXT), model.actor_target(tensor(S_NEXT))))
+        online = float(model.critic(tensor(S_NEXT), model.actor(tensor(S_NEXT)).clamp(-1, 1)))
+    assert abs(next_q - unclipped) > 1e-3 and abs(next_q - online) > 0.1
+    target = 0.2 + (0.0 if done else model.gamma * next_q)
+    critic_before = snapshot(model.critic)
+    model.train(gradient_steps=1, batch_size=4)
+    value = critic_before(tensor(S), tensor(A))
+    grads = th.autograd.grad(value, list(critic_before.parameters()))
+    for before, grad, after in zip(critic_before.parameters(), grads, model.critic.parameters(), strict=True):
+        th.testing.assert_close(after, before + 0.05 * (target - float(value)) * grad)

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 import torch as th
-from helpers import feed, online_model, parameters, snapshot, tensor
+from helpers import feed, online_model, parameters, replay_model, shift_parameters, snapshot, tensor
 from stable_baselines3.common.logger import configure
 
 from sb3_contcontrol import CAI
@@ -150,3 +150,29 @@ def test_replay_mode_actor_moves_only_on_positive_td_error(reward, moves):
     if moves:
         with th.no_grad():
             assert float((model.actor(tensor(S)) - tensor(A)).abs()) < distance_before
+
+
+def test_variance_count_is_taken_from_the_updated_variance():
+    # var = 1, β_v = 0.5, δ = 3: var ← 0.5 + 0.5·9 = 5, count ⌈3/√5⌉ = 2 (from the old var it would be 3).
+    model = CAI("MlpPolicy", "ThesisCartPole-v0", variance=True, variance_rate=0.5, seed=0)
+    counts = model._actor_update_counts(np.array([3.0], dtype=np.float32))
+    assert model.td_error_variance == pytest.approx(5.0)
+    np.testing.assert_array_equal(counts, [2])
+
+
+@pytest.mark.parametrize("done", [True, False])
+def test_replay_mode_target_uses_the_target_network_and_stops_at_terminals(done):
+    model = replay_model(CAI, [(S, A, 0.2, S_NEXT, done)], tau=0.005)
+    shift_parameters(model.critic_target, 0.3)  # the target network now differs from the online critic
+    with th.no_grad():
+        next_value = float(model.critic_target(tensor(S_NEXT)))
+        online_next = float(model.critic(tensor(S_NEXT)))
+    assert abs(next_value - online_next) > 0.1
+    target = 0.2 + (0.0 if done else model.gamma * next_value)
+    critic_before = snapshot(model.critic)
+    model.train(gradient_steps=1, batch_size=4)
+    value = critic_before(tensor(S))
+    grads = th.autograd.grad(value, list(critic_before.parameters()))
+    # SGD on ½ mean (V(s) - target)² over four copies of one transition: θ + α (target - V(s)) ∂V/∂θ.
+    for before, grad, after in zip(critic_before.parameters(), grads, model.critic.parameters(), strict=True):
+        th.testing.assert_close(after, before + 0.05 * (target - float(value)) * grad)

@@ -138,3 +138,18 @@ def test_no_actor_update_leaves_the_actor_unchanged():
     model.train(1, 1)
     for old, new in zip(before.parameters(), model.actor.parameters(), strict=True):
         assert th.equal(old, new)
+
+
+def test_eq_3_7_normalises_each_action_dimension_on_its_own():
+    # Two action dimensions (the tracking task): each dimension's scaled targets sum to 1 on their own.
+    model = online_model(InterpolatingActors, env_id="ThesisTracking-v0", policy_kwargs={"interpolation_points": 4})
+    observations = th.as_tensor(np.random.default_rng(0).uniform(-1, 1, (3, 4)), dtype=th.float32)
+    f_y = model.actor.f(model.actor.outputs(observations))
+    assert f_y.shape == (3, 2, 4)
+    scaled = model._scaled_targets(observations, f_y)
+    th.testing.assert_close(scaled.sum(dim=2), th.ones(3, 2))
+    # and each equals target_j / Σ_k target_k within its dimension, target_j = f(y_j) + ∂Q/∂f(y_j)
+    weights = f_y.detach().requires_grad_(True)
+    (dq_df,) = th.autograd.grad(model.critic(observations, model.actor.interpolate(weights)).sum(), weights)
+    targets = (f_y.detach() + dq_df).clamp_min(model.min_target)
+    th.testing.assert_close(scaled, targets / targets.sum(dim=2, keepdim=True))

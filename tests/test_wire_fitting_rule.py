@@ -116,3 +116,18 @@ def test_separate_networks_for_actions_and_values():
         wire_actions, wire_values = separate.q_net(tensor(S))
     assert wire_actions.shape == (1, 4, 1) and wire_values.shape == (1, 4)
     assert float(wire_actions.abs().max()) <= 1.0
+
+
+def test_the_network_interpolates_with_its_own_c_and_eps():
+    # c and ε far apart, so that swapping them changes Q; Q(s, a) written out from the thesis's formula.
+    c, eps = 0.3, 0.05
+    model = online_model(WireFitting, policy_kwargs={"smoothing": c, "interpolation_eps": eps, "n_wires": 5})
+    with th.no_grad():
+        wire_actions, wire_values = model.q_net(tensor(S))
+        got = float(model.q_net.q_value(tensor(S), tensor(A)))
+    actions, values = wire_actions[0].double().numpy(), wire_values[0].double().numpy()
+    distances = ((np.asarray(A) - actions) ** 2).sum(axis=1) + c * (values.max() - values) + eps
+    want = (values / distances).sum() / (1.0 / distances).sum()
+    swapped = ((np.asarray(A) - actions) ** 2).sum(axis=1) + eps * (values.max() - values) + c
+    assert abs(want - (values / swapped).sum() / (1.0 / swapped).sum()) > 1e-4
+    assert got == pytest.approx(want, rel=1e-5)
