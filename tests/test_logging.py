@@ -43,6 +43,8 @@ def test_tensorboard_metrics(tmp_path, mode, algorithm, kwargs, expected):
         "train/td_error",
         "train/actor_update_fraction",
         "train/actor_update_probability",
+        "train/learning_rate",
+        "train/actor_learning_rate",
         "rollout/ep_len_mean",
         "rollout/ep_rew_mean",
     }
@@ -58,6 +60,13 @@ def test_wire_fitting_metrics(tmp_path, mode):
     model = WireFitting("MlpPolicy", "ThesisCartPole-v0", tensorboard_log=str(tmp_path), seed=0, **settings)
     model.learn(400, log_interval=1)
     tags = logged_tags(tmp_path)
-    expected = {"train/td_error", "train/greedy_wire", "train/wire_value_spread", "rollout/exploration_rate"}
+    expected = {
+        "train/td_error",
+        "train/greedy_wire",
+        "train/wire_value_spread",
+        "rollout/exploration_rate",
+        "train/learning_rate",
+    }
     assert expected <= tags
-    assert not {"train/actor_update_fraction", "train/actor_update_probability"} & tags  # no separate actor
+    no_actor = {"train/actor_update_fraction", "train/actor_update_probability", "train/actor_learning_rate"}
+    assert not no_actor & tags  # no separate actor

@@ -131,3 +131,61 @@ def test_the_network_interpolates_with_its_own_c_and_eps():
     swapped = ((np.asarray(A) - actions) ** 2).sum(axis=1) + eps * (values.max() - values) + c
     assert abs(want - (values / swapped).sum() / (1.0 / swapped).sum()) > 1e-4
     assert got == pytest.approx(want, rel=1e-5)
+
+
+def test_relative_smoothing_is_c_over_the_spread_held_constant():
+    rng = np.random.default_rng(3)
+    wire_actions = th.tensor(rng.uniform(-1, 1, (1, 6, 2)), dtype=th.float64, requires_grad=True)
+    wire_values = th.tensor(rng.normal(0, 50, (1, 6)), dtype=th.float64, requires_grad=True)
+    action = th.tensor(rng.uniform(-1, 1, (1, 2)))
+    spread = float(wire_values.max() - wire_values.min())
+    relative = wire_interpolation(wire_actions, wire_values, action, 0.3, EPS, relative_smoothing=True)
+    plain = wire_interpolation(wire_actions, wire_values, action, 0.3 / (spread + EPS), EPS)
+    th.testing.assert_close(relative, plain)
+    for a, b in zip(
+        th.autograd.grad(relative.sum(), (wire_actions, wire_values)),
+        th.autograd.grad(plain.sum(), (wire_actions, wire_values)),
+        strict=True,
+    ):
+        th.testing.assert_close(a, b)
+    unscaled = wire_interpolation(wire_actions, wire_values, action, 0.3, EPS)
+    assert abs(float(unscaled - relative)) > 1e-3
+
+
+def test_advantage_learning_target_in_thesis_mode():
+    k = 0.25
+    model = online_model(WireFitting, learning_rate=0.05, advantage_scaling=k)
+    before = snapshot(model.q_net)
+    with th.no_grad():
+        best_here = float(before(tensor(S))[1].max())
+        best_next = float(before(tensor(S_NEXT))[1].max())
+        q_before = float(before.q_value(tensor(S), tensor(A)))
+    target = best_here + (0.3 + model.gamma * best_next - best_here) / k
+    feed(model, S, A, 0.3, S_NEXT)
+    model.train(1, 1)
+    grads = th.autograd.grad(before.q_value(tensor(S), tensor(A)), list(before.parameters()))
+    for old, grad, new in zip(before.parameters(), grads, model.q_net.parameters(), strict=True):
+        th.testing.assert_close(new, old + 0.05 * (target - q_before) * grad)
+
+
+def test_thesis_mode_target_network_bootstraps_and_follows_by_polyak():
+    model = online_model(WireFitting, learning_rate=0.05, online_target_tau=0.1)
+    assert model.q_net_target is not None
+    with th.no_grad():
+        for parameter in model.q_net_target.parameters():
+            parameter.mul_(0.5)  # the target copy now differs from the online network
+    before, target_before = snapshot(model.q_net), snapshot(model.q_net_target)
+    with th.no_grad():
+        best_next = float(target_before(tensor(S_NEXT))[1].max())
+        q_before = float(before.q_value(tensor(S), tensor(A)))
+    feed(model, S, A, 0.3, S_NEXT)
+    model.train(1, 1)
+    grads = th.autograd.grad(before.q_value(tensor(S), tensor(A)), list(before.parameters()))
+    for old, grad, new in zip(before.parameters(), grads, model.q_net.parameters(), strict=True):
+        th.testing.assert_close(new, old + 0.05 * (0.3 + model.gamma * best_next - q_before) * grad)
+    for old_target, new, new_target in zip(
+        target_before.parameters(), model.q_net.parameters(), model.q_net_target.parameters(), strict=True
+    ):
+        th.testing.assert_close(new_target, 0.9 * old_target + 0.1 * new)
+    plain = online_model(WireFitting)
+    assert plain.q_net_target is None  # the thesis: no target network

@@ -381,16 +381,17 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             th._foreach_add_(params, directions, alpha=step_size)
 
     def _current_learning_rates(self) -> tuple[float, float]:
-        """(α, β) at this point of the run."""
+        """(α, β) at this point of the run, logged as ``train/learning_rate`` and ``train/actor_learning_rate``."""
         progress = self._current_progress_remaining
-        return self.lr_schedule(progress), self.actor_lr_schedule(progress)
+        critic_lr, actor_lr = self.lr_schedule(progress), self.actor_lr_schedule(progress)
+        self.logger.record("train/learning_rate", critic_lr)
+        self.logger.record("train/actor_learning_rate", actor_lr)
+        return critic_lr, actor_lr
 
     def _update_optimizer_learning_rates(self) -> None:
         critic_lr, actor_lr = self._current_learning_rates()
         update_learning_rate(self.critic.optimizer, critic_lr)
         update_learning_rate(self.actor.optimizer, actor_lr)
-        self.logger.record("train/learning_rate", critic_lr)
-        self.logger.record("train/actor_learning_rate", actor_lr)
 
     def _draw_actor_update(self) -> bool:
         """Whether this update moves the actor (the thesis's delayed actor updates)."""

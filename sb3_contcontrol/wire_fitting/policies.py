@@ -18,6 +18,7 @@ def wire_interpolation(
     actions: th.Tensor,
     smoothing: float,
     interpolation_eps: float,
+    relative_smoothing: bool = False,
 ) -> th.Tensor:
     """Baird and Klopf's interpolation of the wires (thesis 3.4.1), one Q-value per row.
 
@@ -25,17 +26,24 @@ def wire_interpolation(
         Q(s, a)   = Σ_i q_i(s) / d_i(s, a)  /  Σ_i 1 / d_i(s, a)
 
     q_max is held constant under differentiation, as in the thesis's partial derivatives of Q with
-    respect to a_j and q_j; the value of Q is the same either way.
+    respect to a_j and q_j; the value of Q is the same either way. With ``relative_smoothing`` the
+    value term is measured in units of the wires' spread, c (q_max − q_i) / (q_max − q_min + ε)
+    (the spread held constant too), so that c means the same whatever the scale of the values.
 
     :param wire_actions: a_i(s), shape (batch, n_wires, action_dim)
     :param wire_values: q_i(s), shape (batch, n_wires)
     :param actions: the actions a to evaluate, shape (batch, action_dim)
     :param smoothing: the smoothing factor c >= 0
     :param interpolation_eps: ε > 0, which keeps the distances away from zero
+    :param relative_smoothing: divide the value term by the spread of the wire values
     :return: Q(s, a), shape (batch, 1)
     """
     q_max = wire_values.detach().max(dim=1, keepdim=True).values
-    distances = ((actions.unsqueeze(1) - wire_actions) ** 2).sum(dim=2) + smoothing * (q_max - wire_values)
+    value_gaps = q_max - wire_values
+    if relative_smoothing:
+        spread = q_max - wire_values.detach().min(dim=1, keepdim=True).values
+        value_gaps = value_gaps / (spread + interpolation_eps)
+    distances = ((actions.unsqueeze(1) - wire_actions) ** 2).sum(dim=2) + smoothing * value_gaps
     inverse_distances = 1.0 / (distances + interpolation_eps)
     weighted_sum = (wire_values * inverse_distances).sum(dim=1, keepdim=True)
     return weighted_sum / inverse_distances.sum(dim=1, keepdim=True)
@@ -55,6 +63,7 @@ class WireNetwork(BaseModel):
         have a network each
     :param smoothing: the smoothing factor c >= 0 of the interpolation
     :param interpolation_eps: ε > 0 of the interpolation
+    :param relative_smoothing: measure the value term in units of the wires' spread
     :param activation_fn: activation after each hidden layer
     :param normalize_images: whether to divide image observations by 255
     """
@@ -72,6 +81,7 @@ class WireNetwork(BaseModel):
         interpolation_eps: float,
         activation_fn: type[nn.Module] = nn.Tanh,
         normalize_images: bool = True,
+        relative_smoothing: bool = False,
     ) -> None:
         super().__init__(
             observation_space, action_space, features_extractor=features_extractor, normalize_images=normalize_images
@@ -80,6 +90,7 @@ class WireNetwork(BaseModel):
         self.action_dim = int(action_space.shape[0])
         self.smoothing = smoothing
         self.interpolation_eps = interpolation_eps
+        self.relative_smoothing = relative_smoothing
         self.share_network = share_network
         if share_network:
             self.wire_net = MLP(*create_mlp(features_dim, n_wires * (self.action_dim + 1), net_arch, activation_fn))
@@ -99,7 +110,9 @@ class WireNetwork(BaseModel):
 
     def interpolate(self, wire_actions: th.Tensor, wire_values: th.Tensor, actions: th.Tensor) -> th.Tensor:
         """Q(s, a) from the wires of s, with this network's c and ε (see :func:`wire_interpolation`)."""
-        return wire_interpolation(wire_actions, wire_values, actions, self.smoothing, self.interpolation_eps)
+        return wire_interpolation(
+            wire_actions, wire_values, actions, self.smoothing, self.interpolation_eps, self.relative_smoothing
+        )
 
     def q_value(self, obs: th.Tensor, actions: th.Tensor) -> th.Tensor:
         """Q(s, a), shape (batch, 1)."""
@@ -125,8 +138,9 @@ class WireFittingPolicy(ThesisPolicy):
     :param share_network: one network for the wires' actions and values (True) or one each (False)
     :param smoothing: the smoothing factor c >= 0 (about 0.01 in the thesis; its exact value matters little)
     :param interpolation_eps: ε > 0 of the interpolation
+    :param relative_smoothing: measure the value term in units of the wires' spread
     :param activation_fn: activation after each hidden layer
-    :param use_target_networks: keep a Polyak-averaged target copy for bootstrapping (replay mode)
+    :param use_target_networks: keep a Polyak-averaged target copy for bootstrapping
     :param features_extractor_class: features extractor to use
     :param features_extractor_kwargs: keyword arguments for the features extractor
     :param normalize_images: whether to divide image observations by 255
@@ -144,6 +158,7 @@ class WireFittingPolicy(ThesisPolicy):
         share_network: bool = True,
         smoothing: float = 0.01,
         interpolation_eps: float = 1e-6,
+        relative_smoothing: bool = False,
         activation_fn: type[nn.Module] = nn.Tanh,
         use_target_networks: bool = False,
         features_extractor_class: type[BaseFeaturesExtractor] = FlattenExtractor,
@@ -176,6 +191,7 @@ class WireFittingPolicy(ThesisPolicy):
         self.share_network = share_network
         self.smoothing = float(smoothing)
         self.interpolation_eps = float(interpolation_eps)
+        self.relative_smoothing = bool(relative_smoothing)
         self.q_net = self._make_wire_network()
         self.q_net.optimizer = self.optimizer_class(self.q_net.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)  # type: ignore[call-arg]
         self.q_net_target: WireNetwork | None = None
@@ -198,6 +214,7 @@ class WireFittingPolicy(ThesisPolicy):
             interpolation_eps=self.interpolation_eps,
             activation_fn=self.activation_fn,
             normalize_images=self.normalize_images,
+            relative_smoothing=self.relative_smoothing,
         ).to(self.device)
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
@@ -208,6 +225,7 @@ class WireFittingPolicy(ThesisPolicy):
             share_network=self.share_network,
             smoothing=self.smoothing,
             interpolation_eps=self.interpolation_eps,
+            relative_smoothing=self.relative_smoothing,
         )
         return data
 

@@ -52,14 +52,45 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         self,
         policy: str | type[WireFittingPolicy],
         env: GymEnv | str,
-        learning_rate: float = 1e-3,
+        learning_rate: float | str = 1e-3,
         online: bool = False,
+        advantage_scaling: float = 1.0,
+        online_target_tau: float | None = None,
+        _init_setup_model: bool = True,
         **kwargs: Any,
     ) -> None:
         for name, inert in (("actor_learning_rate", None), ("actor_update_probability", 1.0)):
             if kwargs.get(name, inert) != inert:
                 raise ValueError(f"{name}={kwargs[name]!r} does not apply: Wire Fitting has no separate actor")
-        super().__init__(policy, env, learning_rate, online=online, **kwargs)
+        if not (isinstance(advantage_scaling, (int, float)) and 0 < advantage_scaling <= 1):
+            raise ValueError(f"advantage_scaling={advantage_scaling!r} is out of range: expected a number in (0, 1]")
+        if online_target_tau is not None and not (
+            isinstance(online_target_tau, (int, float)) and 0 < online_target_tau <= 1
+        ):
+            raise ValueError(
+                f"online_target_tau={online_target_tau!r} is out of range: expected a number in (0, 1] or None"
+            )
+        super().__init__(policy, env, learning_rate, online=online, _init_setup_model=False, **kwargs)
+        self.advantage_scaling = float(advantage_scaling)
+        self.online_target_tau = online_target_tau
+        if online and online_target_tau is not None:
+            self.policy_kwargs["use_target_networks"] = True  # thesis mode, bootstrapping from a target copy
+        if _init_setup_model:
+            self._setup_model()
+
+    def _target(self, rewards: th.Tensor, bootstrap: th.Tensor, values: th.Tensor, next_values: th.Tensor) -> th.Tensor:
+        """The learning target from the wire values of s and s' (detached), bootstrap = γ (1 - done).
+
+        Q-learning (k = 1): r + γ (1 - done) max_i q_i(s'). Advantage learning (Baird 1995; used with
+        wire fitting by Gaskett, Wettergreen and Zelinsky 1999), k = ``advantage_scaling`` < 1:
+        max_i q_i(s) + (r + γ (1 - done) max_i q_i(s') - max_i q_i(s)) / k, which widens the gaps
+        between the values of good and poor actions by 1/k.
+        """
+        q_target = rewards + bootstrap * next_values.max(dim=1, keepdim=True).values
+        if self.advantage_scaling == 1.0:
+            return q_target
+        best = values.max(dim=1, keepdim=True).values
+        return best + (q_target - best) / self.advantage_scaling
 
     def _create_aliases(self) -> None:
         self.q_net = self.policy.q_net
@@ -96,12 +127,12 @@ class WireFitting(ThesisOffPolicyAlgorithm):
             self._n_updates += 1
             data = self._sample_replay(batch_size)
             discounts = data.discounts if data.discounts is not None else self.gamma
+            wire_actions, wire_values = self.q_net(data.observations)
             with th.no_grad():
                 network = self.q_net_target if self.q_net_target is not None else self.q_net
                 _, next_wire_values = network(data.next_observations)
                 # r + γ (1 - done) max_i q_i(s'): the best wire is the interpolation's maximum.
-                target = data.rewards + (1 - data.dones) * discounts * next_wire_values.max(dim=1, keepdim=True).values
-            wire_actions, wire_values = self.q_net(data.observations)
+                target = self._target(data.rewards, (1 - data.dones) * discounts, wire_values, next_wire_values)
             q_values = self.q_net.interpolate(wire_actions, wire_values, data.actions)
             # Descend ½ mean (target - Q(s, a))² with respect to every wire's action and value.
             loss = 0.5 * F.mse_loss(q_values, target)
@@ -122,15 +153,22 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         """Thesis mode: one update from this step's transition(s), plain SGD."""
         self._n_updates += 1
         obs_and_next, actions, rewards, bootstrap = self._take_online_transition()
-        learning_rate, _ = self._current_learning_rates()
+        learning_rate = self.lr_schedule(self._current_progress_remaining)
+        self.logger.record("train/learning_rate", learning_rate)
         n = actions.shape[0]
 
         wire_actions, wire_values = self.q_net(obs_and_next)
         q_value = self.q_net.interpolate(wire_actions[:n], wire_values[:n], actions)
-        # δ = r + γ (1 - done) max_i q_i(s') - Q(s, a)
-        td_error = rewards + bootstrap * wire_values[n:].detach().max(dim=1, keepdim=True).values - q_value.detach()
+        next_values = wire_values[n:].detach()
+        if self.q_net_target is not None:
+            with th.no_grad():
+                next_values = self.q_net_target(obs_and_next[n:])[1]
+        # δ = r + γ (1 - done) max_i q_i(s') - Q(s, a)  (or advantage learning's target, see _target)
+        td_error = self._target(rewards, bootstrap, wire_values[:n].detach(), next_values) - q_value.detach()
         # θ ← θ + α δ ∂Q(s, a)/∂θ (eq. 3.1), through the interpolation to all wires
         directions = th.autograd.grad(q_value, self._q_params, grad_outputs=td_error)
         self._sgd_step(self._q_params, directions, learning_rate)
+        if self.q_net_target is not None:
+            polyak_update(self._q_params, self.q_net_target.parameters(), self.online_target_tau)
         self.logger.record_mean("train/td_error", float(td_error.mean()))
         self._record_wires(wire_values[:n], self.logger.record_mean)

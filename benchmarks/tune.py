@@ -1,0 +1,97 @@
+"""The tuning studies: one Optuna study per variant and thesis task, through rl-zoo3.
+
+    python -m benchmarks.tune --algos cai ia --tasks ThesisTracking-v0 --trials 24 --steps 100000 --jobs 2
+
+Each study is ``python -m sb3_contcontrol.zoo train --algo ALGO --env TASK -optimize`` with the
+flags below, on the tuning seed 100 (the evaluation seeds are 0-9), its journal kept in
+``benchmarks/studies/MODE/ALGO__TASK.log`` (the zoo stores the command in the study's user
+attributes). ``--max-total-trials`` counts the trials already in the journal, so the same
+command started again continues a study where it stopped, in this session or a later one.
+``--summary`` prints the best trial of every study found.
+"""
+
+import argparse
+import os
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+STUDIES = Path(__file__).parent / "studies"
+THESIS_ALGOS = ("wf", "adhdp", "adhdp-delayed", "ia", "ia-delayed", "cai", "cai-var")
+THESIS_TASKS = ("ThesisTracking-v0", "ThesisTrackingObstacle-v0", "ThesisCartPole-v0")
+TUNING_SEED = 100
+
+
+def journal(mode: str, algo: str, task: str) -> Path:
+    return STUDIES / mode / f"{algo}__{task}.log"
+
+
+def command(algo: str, task: str, mode: str, trials: int, steps: int, logs: Path) -> list[str]:
+    return [
+        sys.executable, "-m", "sb3_contcontrol.zoo", "train", "--algo", algo, "--env", task, "--mode", mode,
+        "-optimize", "--max-total-trials", str(trials), "-n", str(steps), "--n-evaluations", "5",
+        "--n-startup-trials", "5", "--eval-episodes", "5", "--seed", str(TUNING_SEED), "--num-threads", "1",
+        "--storage", str(journal(mode, algo, task)), "--study-name", f"{mode}__{algo}__{task}",
+        "--no-optim-plots", "-f", str(logs), "--verbose", "0",
+    ]  # fmt: skip
+
+
+def run_study(algo: str, task: str, mode: str, trials: int, steps: int, logs: Path) -> str:
+    path = journal(mode, algo, task)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    log = path.with_suffix(".out")
+    with log.open("a") as stream:
+        result = subprocess.run(command(algo, task, mode, trials, steps, logs), stdout=stream, stderr=stream)
+    return f"{mode} {algo} {task}: exit {result.returncode}, {time.perf_counter() - start:.0f} s"
+
+
+def summary() -> str:
+    import optuna
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    lines = ["| study | trials (complete, pruned) | best value | best trial | its parameters |", "|---" * 5 + "|"]
+    for path in sorted(STUDIES.glob("*/*.log")):
+        storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+        for study in optuna.get_all_study_summaries(storage):
+            loaded = optuna.load_study(study_name=study.study_name, storage=storage)
+            states = [t.state.name for t in loaded.trials]
+            counts = f"{len(states)} ({states.count('COMPLETE')}, {states.count('PRUNED')})"
+            try:
+                best = loaded.best_trial
+                params = ", ".join(
+                    f"{k}={v:.3g}" if isinstance(v, float) else f"{k}={v}" for k, v in best.params.items()
+                )
+                lines.append(f"| {study.study_name} | {counts} | {best.value:.1f} | {best.number} | {params} |")
+            except ValueError:
+                lines.append(f"| {study.study_name} | {counts} | - | - | - |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--algos", nargs="+", default=list(THESIS_ALGOS), choices=THESIS_ALGOS)
+    parser.add_argument("--tasks", nargs="+", default=list(THESIS_TASKS), choices=THESIS_TASKS)
+    parser.add_argument("--mode", default="thesis", choices=["thesis", "replay"])
+    parser.add_argument("--trials", type=int, default=24, help="trials in all, per study")
+    parser.add_argument("--steps", type=int, default=100_000, help="steps per trial")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="studies at once")
+    parser.add_argument("--logs", type=Path, default=Path("results/tune-logs"), help="the zoo's log folder")
+    parser.add_argument("--summary", action="store_true", help="only print the best trial of each study")
+    args = parser.parse_args()
+    if not args.summary:
+        studies = [(algo, task) for task in args.tasks for algo in args.algos]
+        with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            runs = [
+                pool.submit(run_study, algo, task, args.mode, args.trials, args.steps, args.logs)
+                for algo, task in studies
+            ]
+            for run in runs:
+                print(run.result(), flush=True)
+    print(summary())
+
+
+if __name__ == "__main__":
+    main()
