@@ -42,13 +42,11 @@ from benchmarks.configs import BASELINES, TASKS, ConfigError, RunSpec, build_gri
 def make_model(spec: RunSpec, tensorboard_log: str | None = None, seed: int | None = None) -> Any:
     """The model of one run: its entry (as read from the shipped file when the grid was built) and
     the grid's exploration, turned into a model by rl-zoo3's own code, as ``python -m
-    sb3_contcontrol.zoo train`` does it (:func:`sb3_contcontrol.zoo.build_model`). VecNormalize
-    (the zoo's ``normalize``) is refused: the scores need the raw observations."""
+    sb3_contcontrol.zoo train`` does it (:func:`sb3_contcontrol.zoo.build_model`). The zoo's
+    ``normalize`` (VecNormalize) works: evaluation normalises observations with the run's frozen
+    statistics and scores the raw task."""
     from sb3_contcontrol.zoo import build_model
 
-    where = f"{spec.config_file}: {spec.task}"
-    if spec.hyperparams.get("normalize"):
-        raise ConfigError(f"{where}: normalize: VecNormalize is not used by this harness (scores need raw obs)")
     overrides = dict(spec.hyperparams)
     if spec.method not in BASELINES:
         overrides["exploration"] = spec.exploration

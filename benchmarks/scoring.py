@@ -31,15 +31,19 @@ def episode_score(env_id: str, rewards: list[float], infos: list[dict[str, Any]]
 def evaluate(policy: Any, env_id: str, n_episodes: int = 10, seed: int = 10_000) -> np.ndarray:
     """Score ``policy`` (anything with SB3's ``predict``) greedily on ``n_episodes`` seeded episodes.
 
-    Evaluation seeds are ``seed, seed + 1, ...``: separate from the training seeds.
+    Evaluation seeds are ``seed, seed + 1, ...``: separate from the training seeds. A model
+    trained behind ``VecNormalize`` sees the observations as its statistics normalise them (frozen);
+    the score is always the raw task's.
     """
+    normalizer = policy.get_vec_normalize_env() if hasattr(policy, "get_vec_normalize_env") else None
     env = gym.make(env_id)
     scores = []
     for episode in range(n_episodes):
         observation, _ = env.reset(seed=seed + episode)
         rewards, infos, done = [], [], False
         while not done:
-            action, _ = policy.predict(observation, deterministic=True)
+            seen = normalizer.normalize_obs(observation) if normalizer is not None else observation
+            action, _ = policy.predict(seen, deterministic=True)
             observation, reward, terminated, truncated, info = env.step(action)
             rewards.append(float(reward))
             infos.append(info)

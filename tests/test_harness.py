@@ -228,3 +228,22 @@ def test_rejected_hyperparameters_fail_before_any_run(hyperparams, tmp_path, lin
     message = capsys.readouterr().err
     assert all(word in message for word in words), message
     assert not (results / "runs").exists()
+
+
+def test_normalize_wraps_vecnormalize_and_scores_the_raw_task(tmp_path, monkeypatch):
+    from dataclasses import replace
+
+    from benchmarks.scoring import evaluate
+
+    (spec,) = build_grid(**{**TINY, "methods": ["CAI"], "seeds": 1})
+    hyperparams = {**spec.hyperparams, "normalize": "dict(norm_obs=True, norm_reward=True)"}
+    spec = replace(spec, hyperparams=hyperparams)
+    model = harness.make_model(spec)
+    normalizer = model.get_vec_normalize_env()
+    assert normalizer is not None and normalizer.norm_reward and normalizer.norm_obs
+    record = harness.execute_run(spec, str(tmp_path), "s")
+    assert record["failed"] is None and -12 < record["final_score"] < 0  # mean reward per step, unnormalised
+    seen = []
+    monkeypatch.setattr(normalizer, "normalize_obs", lambda obs: seen.append(obs) or obs)
+    evaluate(model, spec.task, n_episodes=1)
+    assert len(seen) == 300  # every observation of the episode went through the model's statistics
