@@ -103,9 +103,29 @@ def test_mode_replay_and_params_select_what_is_trained(in_tmp):
 
 def test_a_tiny_study_tunes_and_its_trial_trains(in_tmp):
     storage = in_tmp / "study.log"
-    zoo("train", "--algo", "ia", "--env", "ThesisTracking-v0", "-optimize", "--n-trials", 2, "-n", 300,
-        "--n-evaluations", 2, "--eval-episodes", 1, "--seed", 100, "--storage", storage, "--study-name", "tiny",
-        "--no-optim-plots")  # fmt: skip
+    zoo(
+        "train",
+        "--algo",
+        "ia",
+        "--env",
+        "ThesisTracking-v0",
+        "-optimize",
+        "--n-trials",
+        2,
+        "-n",
+        300,
+        "--n-evaluations",
+        2,
+        "--eval-episodes",
+        1,
+        "--seed",
+        100,
+        "--storage",
+        storage,
+        "--study-name",
+        "tiny",
+    )
+    # Without --no-optim-plots: the zoo's plots need plotly, which is not installed; the study must not crash.
     study = optuna.load_study(
         study_name="tiny",
         storage=optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(storage))),

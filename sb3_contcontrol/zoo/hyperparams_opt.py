@@ -20,7 +20,9 @@ the methods with an actor (all but Wire Fitting)
 CACLA+Var
     ``variance_rate`` (β_v) log-uniform in [1e-4, 0.1]
 Wire Fitting
-    ``n_wires`` in 3 .. 15, ``smoothing`` (c) log-uniform in [1e-3, 1]
+    ``n_wires`` in 3 .. 15, ``smoothing`` (c) log-uniform in [1e-3, 1], ``relative_smoothing``
+    (c in units of the wires' spread) or not, ``advantage_scaling`` (k) log-uniform in [0.1, 1];
+    thesis mode: ``online_target_tau`` none, 0.001 or 0.01
 Interpolating Actors
     ``interpolation_points`` in 2 .. 7, ``weight_function`` exp or square,
     ``actor_rule`` normalized (eq. 3.7) or gradient (eq. 3.6)
@@ -60,7 +62,7 @@ def convert_params(params: dict[str, Any]) -> dict[str, Any]:
     if "batch_size_pow" in params:
         hyperparams["batch_size"] = 2 ** params.pop("batch_size_pow")
     policy_kwargs: dict[str, Any] = {"net_arch": NET_ARCHS[params.pop("net_arch")]}
-    for name in ("n_wires", "smoothing", "interpolation_points", "weight_function"):
+    for name in ("n_wires", "smoothing", "relative_smoothing", "interpolation_points", "weight_function"):
         if name in params:
             policy_kwargs[name] = params.pop(name)
     hyperparams["policy_kwargs"] = policy_kwargs
@@ -101,6 +103,10 @@ def sample_params(
     if algo == "wf":
         trial.suggest_int("n_wires", 3, 15)
         trial.suggest_float("smoothing", 1e-3, 1.0, log=True)
+        trial.suggest_categorical("relative_smoothing", [False, True])
+        trial.suggest_float("advantage_scaling", 0.1, 1.0, log=True)
+        if online:
+            trial.suggest_categorical("online_target_tau", [None, 0.001, 0.01])
     if algo in ("ia", "ia-delayed"):
         trial.suggest_int("interpolation_points", 2, 7)
         trial.suggest_categorical("weight_function", ["exp", "square"])
