@@ -32,30 +32,40 @@ class Rung(NamedTuple):
     overrides: dict
 
 
+LINEAR = "dict(net_arch=[64, 64], actor_output='linear')"
+
+
+def linear(**changes: object) -> dict:
+    """Rung C's overrides (the thesis's linear actor output) with one more change."""
+    return {"policy_kwargs": LINEAR, **changes}
+
+
 RUNGS = (
     Rung("DDPG", "SB3's DDPG, baselines/ddpg.yml: ReLU [64, 64], tanh actor output, N(0, 0.1²) noise", "DDPG", {}),
-    Rung(
-        "A", "ADHDP with DDPG's networks: ReLU hidden units, tanh actor output", "ADHDP", {"policy_kwargs": RELU_TANH}
-    ),
-    Rung("B", "A, with tanh hidden units", "ADHDP", {"policy_kwargs": TANH_TANH}),
+    Rung("A", "ADHDP with DDPG's networks: ReLU hidden, tanh actor output", "ADHDP", {"policy_kwargs": RELU_TANH}),
+    Rung("B", "A, with tanh hidden units (replay/adhdp.yml as shipped)", "ADHDP", {"policy_kwargs": TANH_TANH}),
     Rung(
         "B-256",
         "B, with 256 + 256 hidden units",
         "ADHDP",
         {"policy_kwargs": "dict(net_arch=[256, 256], actor_output_activation=nn.Tanh)"},
     ),  # fmt: skip
-    Rung("C", "B, with a linear actor output (the thesis's ADHDP, replay/adhdp.yml)", "ADHDP", {}),
-    Rung("C-center", "C, Gaussian noise centred on A(s) instead of clip(A(s))", "ADHDP", {"exploration_center": "raw"}),
-    Rung("C-clipped", "C, ∂Q/∂a of Q(s, clip(A(s))) (zero outside the range)", "ADHDP", {"actor_gradient": "clipped"}),
+    Rung("C", "B, with a linear actor output (the thesis's ADHDP)", "ADHDP", linear()),
+    Rung(
+        "C-center", "C, Gaussian noise centred on A(s) instead of clip(A(s))", "ADHDP", linear(exploration_center="raw")
+    ),  # fmt: skip
+    Rung(
+        "C-clipped", "C, ∂Q/∂a of Q(s, clip(A(s))) (zero outside the range)", "ADHDP", linear(actor_gradient="clipped")
+    ),  # fmt: skip
     Rung(
         "C-straight",
         "C, ∂Q/∂a at clip(A(s)), passed straight through the clip",
         "ADHDP",
-        {"actor_gradient": "straight_through"},
+        linear(actor_gradient="straight_through"),
     ),  # fmt: skip
-    Rung("C-batch", "C, minibatches of 256", "ADHDP", {"batch_size": 256}),
-    Rung("C-beta", "C, actor rate β = α / 10", "ADHDP", {"actor_learning_rate": 0.0001}),
-    Rung("C-scale", "C, rewards scaled by 0.1", "ADHDP", {"reward_scale": 0.1}),
+    Rung("C-batch", "C, minibatches of 256", "ADHDP", linear(batch_size=256)),
+    Rung("C-beta", "C, actor rate β = α / 10", "ADHDP", linear(actor_learning_rate=0.0001)),
+    Rung("C-scale", "C, rewards scaled by 0.1", "ADHDP", linear(reward_scale=0.1)),
 )
 TASK = "ThesisTracking-v0"
 

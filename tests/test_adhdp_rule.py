@@ -103,9 +103,14 @@ def push_actor_out_of_range(model, bias=3.0):
         layer.bias.fill_(bias)
 
 
+LINEAR = {"actor_output": "linear"}  # the thesis's actor, whose output can leave the action range
+
+
 @pytest.mark.parametrize("actor_gradient", ["raw", "clipped", "straight_through"])
 def test_actor_gradient_outside_the_range(actor_gradient):
-    model = online_model(ADHDP, learning_rate=0.02, actor_learning_rate=0.05, actor_gradient=actor_gradient)
+    model = online_model(
+        ADHDP, learning_rate=0.02, actor_learning_rate=0.05, actor_gradient=actor_gradient, policy_kwargs=LINEAR
+    )
     push_actor_out_of_range(model)
     actor_before = snapshot(model.actor)
     feed(model, S, A, 0.2, S_NEXT)
@@ -128,7 +133,7 @@ def test_actor_gradient_outside_the_range(actor_gradient):
 
 
 def test_bootstrap_action_is_clipped_in_the_target():
-    model = online_model(ADHDP, learning_rate=0.02, actor_update_probability=0.0)
+    model = online_model(ADHDP, learning_rate=0.02, actor_update_probability=0.0, policy_kwargs=LINEAR)
     push_actor_out_of_range(model)
     critic_before = snapshot(model.critic)
     target = 0.2 + model.gamma * q(model, S_NEXT, [1.0])  # Q(s', clip(A(s'))) with A(s') ≈ 3
@@ -141,7 +146,7 @@ def test_bootstrap_action_is_clipped_in_the_target():
 
 @pytest.mark.parametrize("done", [True, False])
 def test_replay_mode_target_uses_the_target_networks_clips_and_stops_at_terminals(done):
-    model = replay_model(ADHDP, [(S, A, 0.2, S_NEXT, done)], actor_update_probability=0.0)
+    model = replay_model(ADHDP, [(S, A, 0.2, S_NEXT, done)], actor_update_probability=0.0, policy_kwargs=LINEAR)
     with th.no_grad():
         output_layer(model.actor_target).bias.fill_(3.0)  # A_target(s') ≈ 3, clipped to 1 in the target
     shift_parameters(model.critic_target, 0.3)
@@ -156,4 +161,17 @@ def test_replay_mode_target_uses_the_target_networks_clips_and_stops_at_terminal
     value = critic_before(tensor(S), tensor(A))
     grads = th.autograd.grad(value, list(critic_before.parameters()))
     for before, grad, after in zip(critic_before.parameters(), grads, model.critic.parameters(), strict=True):
-        th.testing.assert_close(after, before + 0.05 * (target - float(value)) * grad)
+        th.testing.assert_close(after, before + 0.05 * (target - float(value.detach())) * grad)
+
+
+def test_the_actor_output_is_tanh_by_default_and_linear_by_name():
+    tanh = online_model(ADHDP)
+    push_actor_out_of_range(tanh)
+    with th.no_grad():
+        assert float(tanh.actor(tensor(S))) == pytest.approx(np.tanh(3.0), abs=0.01)
+    linear = online_model(ADHDP, policy_kwargs=LINEAR)
+    push_actor_out_of_range(linear)
+    with th.no_grad():
+        assert float(linear.actor(tensor(S))) == pytest.approx(3.0, abs=0.1)
+    with pytest.raises(ValueError, match="actor_output='sigmoid'.*tanh.*linear"):
+        ADHDP("MlpPolicy", "ThesisCartPole-v0", policy_kwargs={"actor_output": "sigmoid"})

@@ -175,4 +175,4 @@ def test_replay_mode_target_uses_the_target_network_and_stops_at_terminals(done)
     grads = th.autograd.grad(value, list(critic_before.parameters()))
     # SGD on ½ mean (V(s) - target)² over four copies of one transition: θ + α (target - V(s)) ∂V/∂θ.
     for before, grad, after in zip(critic_before.parameters(), grads, model.critic.parameters(), strict=True):
-        th.testing.assert_close(after, before + 0.05 * (target - float(value)) * grad)
+        th.testing.assert_close(after, before + 0.05 * (target - float(value.detach())) * grad)

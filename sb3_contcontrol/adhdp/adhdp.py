@@ -25,12 +25,14 @@ class ADHDP(ThesisOffPolicyAlgorithm):
     - critic: descend ½ (r + γ (1 - done) Q(s', A(s')) - Q(s, a))², i.e. θ_Q ← θ_Q + α δ ∂Q(s, a)/∂θ_Q
     - actor (eq. 3.5): θ_A ← θ_A + β ∂Q(s, A(s))/∂A(s) · ∂A(s)/∂θ_A
 
-    A(s') in the target is clipped to [-1, 1], as an executed action would be. Where the actor's
-    gradient is taken is ``actor_gradient``:
+    A(s') in the target is clipped to [-1, 1], as an executed action would be. The actor's output
+    layer is the policy's ``actor_output``: ``"tanh"`` by default (as DDPG's), or the thesis's
+    ``"linear"`` (``policy_kwargs=dict(actor_output="linear")``), whose output can drift outside
+    the action range, where the critic has never seen an action: the divergence the thesis
+    describes, and on the tracking task a collapse to a corner action (the README's ladder).
+    For a linear actor, where the gradient is taken is ``actor_gradient``:
 
-    - ``"raw"`` (the thesis): ∂Q/∂a at A(s) itself. A linear actor's output can drift outside
-      the action range, where the critic has never seen an action: the divergence the thesis
-      describes.
+    - ``"raw"`` (the thesis): ∂Q/∂a at A(s) itself.
     - ``"clipped"``: the gradient of Q(s, clip(A(s))), zero for every dimension outside the range.
     - ``"straight_through"``: ∂Q/∂a at clip(A(s)), the action executed, passed to A(s) as if the
       clip were the identity, so an actor beyond a bound is pulled back when the critic prefers
