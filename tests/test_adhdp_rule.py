@@ -132,12 +132,13 @@ def test_actor_gradient_outside_the_range(actor_gradient):
     assert any(not th.equal(a, b) for a, b in zip(actor_before.parameters(), model.actor.parameters(), strict=True))
 
 
-def test_bootstrap_action_is_clipped_in_the_target():
+@pytest.mark.parametrize("bound", [1.0, -1.0])
+def test_bootstrap_action_is_clipped_in_the_target(bound):
     model = online_model(ADHDP, learning_rate=0.02, actor_update_probability=0.0, policy_kwargs=LINEAR)
-    push_actor_out_of_range(model)
+    push_actor_out_of_range(model, bias=3.0 * bound)
     critic_before = snapshot(model.critic)
-    target = 0.2 + model.gamma * q(model, S_NEXT, [1.0])  # Q(s', clip(A(s'))) with A(s') ≈ 3
-    assert abs(q(model, S_NEXT, [3.0]) - q(model, S_NEXT, [1.0])) > 1e-3
+    target = 0.2 + model.gamma * q(model, S_NEXT, [bound])  # Q(s', clip(A(s'))) with A(s') ≈ ±3
+    assert abs(q(model, S_NEXT, [3.0 * bound]) - q(model, S_NEXT, [bound])) > 1e-3
     feed(model, S, A, 0.2, S_NEXT)
     td_error = target - q(model, S, A)
     model.train(1, 1)
@@ -175,3 +176,14 @@ def test_the_actor_output_is_tanh_by_default_and_linear_by_name():
         assert float(linear.actor(tensor(S))) == pytest.approx(3.0, abs=0.1)
     with pytest.raises(ValueError, match="actor_output='sigmoid'.*tanh.*linear"):
         ADHDP("MlpPolicy", "ThesisCartPole-v0", policy_kwargs={"actor_output": "sigmoid"})
+
+
+def test_each_update_is_counted():
+    model = online_model(ADHDP)
+    for _ in range(3):
+        feed(model, S, A, 0.2, S_NEXT)
+        model.train(1, 1)
+    assert model._n_updates == 3
+    replay = replay_model(ADHDP, [(S, A, 0.2, S_NEXT, False)])
+    replay.train(gradient_steps=2, batch_size=4)
+    assert replay._n_updates == 2
