@@ -7,7 +7,7 @@ replay, Polyak targets and Adam); DDPG learns the tracking task and ADHDP, in th
 collapses to a corner action. Each rung below changes one thing from the rung it names, so the
 table shows which change decides. Runs are ``benchmarks.learning`` runs (the shipped files with
 overrides, scored greedily on the unwrapped task), kept in ``--out``; a finished run is not run
-again. The table goes to ``benchmarks/results/ladder-adhdp.md``.
+again. The table goes beside ``--out``, as ``benchmarks/results/ladder-adhdp.md``.
 """
 
 import argparse
@@ -120,7 +120,7 @@ def main() -> None:
             append(args.out, record)
             print(f"{futures[future].name} seed {record['seed']}: {record['final_score']:.3f}", flush=True)
     text = table(load(args.out), args.seeds, args.steps)
-    (RESULTS / "ladder-adhdp.md").write_text(text)
+    args.out.with_suffix(".md").write_text(text)
     print(text)
 
 

@@ -48,12 +48,13 @@ def run_study(algo: str, task: str, mode: str, trials: int, steps: int, logs: Pa
     return f"{mode} {algo} {task}: exit {result.returncode}, {time.perf_counter() - start:.0f} s"
 
 
-def summary() -> str:
+def summary(folder: Path = STUDIES) -> str:
+    """A table of every study in ``folder``: its trials and its best trial."""
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     lines = ["| study | trials (complete, pruned) | best value | best trial | its parameters |", "|---" * 5 + "|"]
-    for path in sorted(STUDIES.glob("*/*.log")):
+    for path in sorted(folder.glob("*/*.log")):
         storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
         for study in optuna.get_all_study_summaries(storage):
             loaded = optuna.load_study(study_name=study.study_name, storage=storage)

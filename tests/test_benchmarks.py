@@ -95,3 +95,28 @@ def test_a_diverging_run_is_recorded_as_failed(monkeypatch):
     assert "diverged" in record["failed"] and "NaN" in record["failed"]
     assert record["final_scores"] == [] and record["final_score"] != record["final_score"]  # NaN
     assert "1 diverged" in learning.summarize([record])
+
+
+def test_ladder_runs_its_rungs_and_writes_the_table(tmp_path, monkeypatch):
+    from benchmarks import ladder
+
+    out = tmp_path / "ladder.jsonl"
+    argv = ["ladder", "--seeds", "1", "--steps", "200", "--rungs", "DDPG", "C", "--jobs", "1", "--out", str(out)]
+    monkeypatch.setattr(sys, "argv", argv)
+    ladder.main()
+    records = learning.load(out)
+    assert sorted((r["method"], r["mode"] or "") for r in records) == [("ADHDP", "replay"), ("DDPG", "")]
+    adhdp = next(r for r in records if r["method"] == "ADHDP")
+    assert "actor_output='linear'" in adhdp["settings"]["policy_kwargs"]  # rung C: the thesis's linear actor
+    text = out.with_suffix(".md").read_text()
+    assert "| C |" in text and "| DDPG |" in text and "| A |" in text  # rungs not run show as '-'
+
+
+def test_tune_commands_keep_the_study_in_its_journal(tmp_path):
+    from benchmarks import tune
+
+    command = tune.command("cai", "ThesisTracking-v0", "thesis", 24, 100_000, tmp_path)
+    assert command[command.index("--storage") + 1].endswith("studies/thesis/cai__ThesisTracking-v0.log")
+    assert command[command.index("--seed") + 1] == "100"  # a tuning seed, disjoint from the evaluation seeds 0-9
+    assert "--max-total-trials" in command  # resumable: the trials already in the journal count
+    assert tune.summary(tmp_path).count("\n") == 1  # no study there: the header only
