@@ -138,7 +138,7 @@ def test_relative_smoothing_is_c_over_the_spread_held_constant():
     wire_actions = th.tensor(rng.uniform(-1, 1, (1, 6, 2)), dtype=th.float64, requires_grad=True)
     wire_values = th.tensor(rng.normal(0, 50, (1, 6)), dtype=th.float64, requires_grad=True)
     action = th.tensor(rng.uniform(-1, 1, (1, 2)))
-    spread = float(wire_values.max() - wire_values.min())
+    spread = float((wire_values.max() - wire_values.min()).detach())
     relative = wire_interpolation(wire_actions, wire_values, action, 0.3, EPS, relative_smoothing=True)
     plain = wire_interpolation(wire_actions, wire_values, action, 0.3 / (spread + EPS), EPS)
     th.testing.assert_close(relative, plain)
