@@ -131,22 +131,18 @@ def train(argv: list[str]) -> None:
     zoo_train()
 
 
-def enjoy(argv: list[str]) -> None:
-    from rl_zoo3.enjoy import enjoy as zoo_enjoy
-
+def _replay_script(name: str, argv: list[str]) -> None:
+    """``enjoy`` or ``record_video`` of rl-zoo3 on a saved model, the algorithm name checked first."""
     front, _ = _front_parser().parse_known_args(argv)
     if not front.help:
         _check_algo(front.algo)
-    sys.argv = ["python -m sb3_contcontrol.zoo enjoy", *argv]
-    zoo_enjoy()
+    sys.argv = [f"python -m sb3_contcontrol.zoo {name}", *argv]
+    if name == "enjoy":
+        from rl_zoo3.enjoy import enjoy as zoo_enjoy
 
-
-def record_video(argv: list[str]) -> None:
-    front, _ = _front_parser().parse_known_args(argv)
-    if not front.help:
-        _check_algo(front.algo)
-    sys.argv = ["python -m sb3_contcontrol.zoo record_video", *argv]
-    runpy.run_module("rl_zoo3.record_video", run_name="__main__")  # a script without a main function
+        zoo_enjoy()
+    else:
+        runpy.run_module("rl_zoo3.record_video", run_name="__main__")  # a script without a main function
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -156,7 +152,10 @@ def main(argv: list[str] | None = None) -> None:
     import sb3_contcontrol  # noqa: F401  (registers the thesis's envs)
 
     register()
-    {"train": train, "enjoy": enjoy, "record_video": record_video}[argv[0]](argv[1:])
+    if argv[0] == "train":
+        train(argv[1:])
+    else:
+        _replay_script(argv[0], argv[1:])
 
 
 if __name__ == "__main__":
