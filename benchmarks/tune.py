@@ -6,7 +6,8 @@ Each study is ``python -m sb3_contcontrol.zoo train --algo ALGO --env TASK -opti
 flags below, on the tuning seed 100 (the evaluation seeds are 0-9), its journal kept in
 ``benchmarks/studies/MODE/ALGO__TASK.log`` (the zoo stores the command in the study's user
 attributes). ``--max-total-trials`` counts the trials already in the journal, so the same
-command started again continues a study where it stopped, in this session or a later one.
+command started again continues a study where it stopped, in this session or a later one; a
+trial that a killed study left running is marked failed first (and does not count).
 ``--summary`` prints the best trial of every study found.
 """
 
@@ -38,9 +39,28 @@ def command(algo: str, task: str, mode: str, trials: int, steps: int, logs: Path
     ]  # fmt: skip
 
 
+def fail_stale_trials(path: Path) -> int:
+    """Mark the trials a killed study left RUNNING as FAIL (one process runs a study, so at its start
+    any RUNNING trial is stale), so that ``--max-total-trials`` counts only real trials."""
+    import optuna
+    from optuna.trial import TrialState
+
+    if not path.exists():
+        return 0
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    stale = 0
+    for summary in optuna.get_all_study_summaries(storage):
+        study = optuna.load_study(study_name=summary.study_name, storage=storage)
+        for trial in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
+            storage.set_trial_state_values(trial._trial_id, TrialState.FAIL)
+            stale += 1
+    return stale
+
+
 def run_study(algo: str, task: str, mode: str, trials: int, steps: int, logs: Path) -> str:
     path = journal(mode, algo, task)
     path.parent.mkdir(parents=True, exist_ok=True)
+    fail_stale_trials(path)
     start = time.perf_counter()
     log = path.with_suffix(".out")
     with log.open("a") as stream:
@@ -53,13 +73,18 @@ def summary(folder: Path = STUDIES) -> str:
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    lines = ["| study | trials (complete, pruned) | best value | best trial | its parameters |", "|---" * 5 + "|"]
+    lines = [
+        "| study | trials (complete, pruned, failed) | best value | best trial | its parameters |",
+        "|---" * 5 + "|",
+    ]
     for path in sorted(folder.glob("*/*.log")):
         storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
         for study in optuna.get_all_study_summaries(storage):
             loaded = optuna.load_study(study_name=study.study_name, storage=storage)
             states = [t.state.name for t in loaded.trials]
-            counts = f"{len(states)} ({states.count('COMPLETE')}, {states.count('PRUNED')})"
+            counts = (
+                f"{len(states)} ({states.count('COMPLETE')}, {states.count('PRUNED')}, {states.count('FAIL')} failed)"
+            )
             try:
                 best = loaded.best_trial
                 params = ", ".join(

@@ -44,16 +44,22 @@ def test_the_seven_names_map_to_their_classes_and_files():
     assert sorted(THESIS_METHODS.values()) == sorted(THESIS_ALGOS)  # the harness's names are the zoo's
 
 
-def test_each_variant_is_one_line_of_its_file():
+def test_each_variant_is_its_line_in_a_file_of_its_own():
+    # Untuned, a variant's entry is its base's plus one line; tuned, its values are its own study's.
     for mode in MODES:
-        for algo, line in (("adhdp-delayed", "actor_update_probability"), ("ia-delayed", "actor_update_probability")):
+        for algo, line, value in (
+            ("adhdp-delayed", "actor_update_probability", "delayed"),
+            ("ia-delayed", "actor_update_probability", "delayed"),
+            ("cai-var", "variance", True),
+        ):
             base, variant = load_yaml(config_file(algo.split("-")[0], mode)), load_yaml(config_file(algo, mode))
+            assert list(variant) == list(base)
             for env_id, entry in variant.items():
-                assert entry[line] == "delayed"
-                assert {k: v for k, v in entry.items() if k != line} == base[env_id]
-        variant, base = load_yaml(config_file("cai-var", mode)), load_yaml(config_file("cai", mode))
-        for env_id, entry in variant.items():
-            assert entry["variance"] is True and {k: v for k, v in entry.items() if k != "variance"} == base[env_id]
+                assert entry[line] == value and line not in base[env_id]
+                model, _ = build_model(algo, env_id, config_file(algo, mode))
+                assert (model.actor_update_probability == 1.0) == (line != "actor_update_probability")
+                assert getattr(model, "variance", False) == (line == "variance")
+                model.env.close()
 
 
 def test_delayed_is_accepted_wherever_a_probability_is():

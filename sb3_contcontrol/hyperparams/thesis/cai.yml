@@ -2,14 +2,18 @@
 # rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
 
 ThesisTracking-v0:
+  # Tuned: study thesis__cai__ThesisTracking-v0 (benchmarks/studies/thesis/cai__ThesisTracking-v0.log),
+  # best of 24 trials (trial 12), tuning seed 100, 100,000 steps; command: python -m benchmarks.tune --algos cai
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.95
-  exploration_std: 0.1
-  learning_rate: lin_0.03  # tuned for CAI, seeds 100-101
+  gamma: 0.9663
+  exploration_std: 0.3385
+  learning_rate: lin_0.009513
+  actor_learning_rate: lin_0.006670
+  reward_scale: 9.391
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisTrackingObstacle-v0:
