@@ -92,7 +92,7 @@ def test_train_writes_the_zoo_log_folder_from_the_shipped_file(in_tmp):
     model = CAI.load(run / "ThesisCartPole-v0.zip")
     assert model.online and model.num_timesteps == 400
 
-    zoo("enjoy", "--algo", "cai", "--env", "ThesisCartPole-v0", "-f", "logs", "-n", 300, "--no-render")
+    zoo("enjoy", "--algo", "cai", "--env", "ThesisCartPole-v0", "-n", 300, "--no-render")  # logs/ by default
     zoo("record_video", "--algo", "cai", "--env", "ThesisCartPole-v0", "-f", "logs", "-n", 50)
     videos = list((run / "videos").glob("*.mp4"))
     assert videos and videos[0].stat().st_size > 1000

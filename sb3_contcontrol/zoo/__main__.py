@@ -8,7 +8,9 @@ Every option of the zoo's scripts works as documented by rl-zoo3. This front add
 - ``--trial-id`` also takes ``best``, and any trial number (the zoo itself skips trial 0): the
   trial's values are converted by the algorithm's converter and passed on as ``-params``;
 - the file's ``env_kwargs`` also shape the evaluation env (the zoo applies them only when they
-  come from the command line), so evaluations and Optuna score the task that is trained.
+  come from the command line), so evaluations and Optuna score the task that is trained;
+- ``enjoy`` and ``record_video`` look in ``logs/`` (where ``train`` writes) unless ``-f`` says
+  otherwise, instead of the zoo's ``rl-trained-agents/`` and the Hugging Face hub.
 """
 
 import argparse
@@ -136,6 +138,10 @@ def _replay_script(name: str, argv: list[str]) -> None:
     front, _ = _front_parser().parse_known_args(argv)
     if not front.help:
         _check_algo(front.algo)
+    if not {"-f", "--folder"} & set(argv):
+        # The zoo looks in rl-trained-agents/ (and then on the Hugging Face hub) by default; the
+        # thesis's methods have no agents there, and `train` writes to logs/.
+        argv = [*argv, "-f", "logs"]
     sys.argv = [f"python -m sb3_contcontrol.zoo {name}", *argv]
     if name == "enjoy":
         from rl_zoo3.enjoy import enjoy as zoo_enjoy
