@@ -149,7 +149,7 @@ def test_relative_smoothing_is_c_over_the_spread_held_constant():
     ):
         th.testing.assert_close(a, b)
     unscaled = wire_interpolation(wire_actions, wire_values, action, 0.3, EPS)
-    assert abs(float(unscaled - relative)) > 1e-3
+    assert abs(float((unscaled - relative).detach())) > 1e-3
 
 
 def test_advantage_learning_target_in_thesis_mode():
