@@ -300,9 +300,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             return super()._sample_action(learning_starts, action_noise, n_envs)
         observation = th.as_tensor(self._last_obs, device=self.device)
         with th.no_grad():
-            actor = getattr(self.policy, "actor", None)
-            if self.exploration_center == "raw" and actor is not None:
-                scaled_action = actor(observation).cpu().numpy()  # A(s), possibly outside [-1, 1]
+            if self.exploration_center == "raw" and getattr(self.policy, "actor", None) is not None:
+                scaled_action = self.policy.actor(observation).cpu().numpy()  # A(s), possibly outside [-1, 1]
             else:
                 scaled_action = self.policy._predict(observation).cpu().numpy()  # clip(A(s))
         if self.exploration == "gaussian" and self.exploration_std > 0:
