@@ -7,7 +7,9 @@ flags below, on the tuning seed 100 (the evaluation seeds are 0-9), its journal 
 ``benchmarks/studies/MODE/ALGO__TASK.log`` (the zoo stores the command in the study's user
 attributes). ``--max-total-trials`` counts the trials already in the journal, so the same
 command started again continues a study where it stopped, in this session or a later one; a
-trial that a killed study left running is marked failed first (and does not count).
+trial that a killed study left running is marked failed first (and does not count). The shipped
+file's settings are queued as the study's next trial once (``warm_start``), so the best trial is
+at least as good on the tuning seed as what it would replace.
 ``--summary`` prints the best trial of every study found.
 """
 
@@ -57,10 +59,39 @@ def fail_stale_trials(path: Path) -> int:
     return stale
 
 
+def warm_start(path: Path, mode: str, algo: str, task: str, trials: int | None = None) -> bool:
+    """Queue the shipped file's settings as the study's next trial, once per study (user attribute
+    ``shipped``), so that a study is never worse on the tuning seed than the values it would replace.
+    Returns False when the study already has it or its ``trials``, or the search space cannot express
+    the file."""
+    import optuna
+
+    from sb3_contcontrol.zoo.config import config_file, load_entry
+    from sb3_contcontrol.zoo.hyperparams_opt import shipped_params
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    study = optuna.create_study(
+        storage=storage, study_name=f"{mode}__{algo}__{task}", direction="maximize", load_if_exists=True
+    )
+    done = study.get_trials(deepcopy=False)
+    if any("shipped" in trial.user_attrs for trial in done) or (trials is not None and len(done) >= trials):
+        return False
+    file = config_file(algo, mode)
+    try:
+        params = shipped_params(load_entry(file, task), algo, online=mode == "thesis")
+    except ValueError as error:
+        print(f"{mode} {algo} {task}: no warm start ({error})", flush=True)
+        return False
+    study.enqueue_trial(params, user_attrs={"shipped": f"{file.parent.name}/{file.name}"})
+    return True
+
+
 def run_study(algo: str, task: str, mode: str, trials: int, steps: int, logs: Path) -> str:
     path = journal(mode, algo, task)
     path.parent.mkdir(parents=True, exist_ok=True)
     fail_stale_trials(path)
+    warm_start(path, mode, algo, task, trials)
     start = time.perf_counter()
     log = path.with_suffix(".out")
     with log.open("a") as stream:

@@ -120,3 +120,28 @@ def test_tune_commands_keep_the_study_in_its_journal(tmp_path):
     assert command[command.index("--seed") + 1] == "100"  # a tuning seed, disjoint from the evaluation seeds 0-9
     assert "--max-total-trials" in command  # resumable: the trials already in the journal count
     assert tune.summary(tmp_path).count("\n") == 1  # no study there: the header only
+
+
+def test_tune_queues_the_shipped_settings_once_and_the_zoo_runs_them_first(tmp_path):
+    import optuna
+
+    from benchmarks import tune
+    from sb3_contcontrol.zoo import build_model
+    from sb3_contcontrol.zoo.hyperparams_opt import convert_params, sampler
+
+    path = tmp_path / "study.log"
+    assert tune.warm_start(path, "thesis", "cai", "ThesisTracking-v0")
+    assert not tune.warm_start(path, "thesis", "cai", "ThesisTracking-v0")  # once per study
+    assert not tune.warm_start(tmp_path / "other.log", "thesis", "cai", "ThesisTracking-v0", trials=0)  # finished
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    study = optuna.load_study(study_name="thesis__cai__ThesisTracking-v0", storage=storage)
+    (waiting,) = study.get_trials(states=(optuna.trial.TrialState.WAITING,))
+    # The zoo's sampler asks for these names: the queued values fix every one of them.
+    trial = study.ask()
+    sampled = sampler("cai")(trial, 1, 1, {})
+    assert trial.params == waiting.system_attrs["fixed_params"] and trial.user_attrs["shipped"] == "thesis/cai.yml"
+    model, _ = build_model("cai", "ThesisTracking-v0", hyperparams=sampled)
+    shipped, _ = build_model("cai", "ThesisTracking-v0")
+    assert model.gamma == pytest.approx(shipped.gamma) and model.reward_scale == pytest.approx(shipped.reward_scale)
+    assert model.exploration_std == pytest.approx(shipped.exploration_std)
+    assert convert_params(trial.params) == sampled

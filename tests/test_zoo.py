@@ -18,7 +18,7 @@ from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates, InterpolatingActors
 from sb3_contcontrol.zoo import ALGORITHMS, THESIS_ALGOS, build_model, register
 from sb3_contcontrol.zoo.__main__ import main
 from sb3_contcontrol.zoo.config import HYPERPARAMS, MODES, config_file, load_yaml
-from sb3_contcontrol.zoo.hyperparams_opt import convert_params, sampler
+from sb3_contcontrol.zoo.hyperparams_opt import convert_params, sampler, shipped_params
 
 
 @pytest.fixture
@@ -164,6 +164,41 @@ def test_samplers_give_keywords_the_algorithm_takes(algo, online, exploration):
         algo, "ThesisTracking-v0", config_file(algo, mode), hyperparams={**sampled, "exploration": exploration}
     )
     model.learn(20)
+
+
+THESIS_TASKS = ("ThesisTracking-v0", "ThesisTrackingObstacle-v0", "ThesisCartPole-v0")
+
+
+@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("algo", THESIS_ALGOS)
+def test_a_warm_start_trial_trains_exactly_the_shipped_file(algo, mode):
+    """benchmarks.tune queues the shipped settings as a study's trial: converted back, those raw
+    values must build the model the file alone builds (same parameters after training)."""
+    path = config_file(algo, mode)
+    accepted = 0
+    for env_id in THESIS_TASKS:
+        try:
+            params = shipped_params(load_yaml(path)[env_id], algo, online=mode == "thesis")
+        except ValueError:
+            continue  # e.g. β constant under a decaying α: the search space cannot express it
+        accepted += 1
+        hyperparams = {**convert_params(params), "learning_starts": 50}
+        trained = []
+        for overrides in ({"learning_starts": 50}, hyperparams):  # each built (seeded) and trained in turn
+            model, _ = build_model(algo, env_id, path, seed=4, hyperparams=overrides, n_timesteps=150)
+            trained.append(list(model.learn(150).policy.parameters()))
+        for a, b in zip(*trained, strict=True):
+            assert th.equal(a, b), (env_id, params)
+    assert accepted >= 1
+
+
+def test_a_warm_start_refuses_what_a_trial_would_change():
+    entry = {"learning_rate": "lin_0.03", "actor_learning_rate": 0.001, "gamma": 0.9, "exploration_std": 0.1}
+    with pytest.raises(ValueError, match="actor_learning_rate"):
+        shipped_params(entry, "cai")
+    with pytest.raises(ValueError, match="activation_fn"):
+        relu = {**entry, "actor_learning_rate": None, "policy_kwargs": "dict(net_arch=[64], activation_fn=nn.ReLU)"}
+        shipped_params(relu, "cai")
 
 
 # ---- one source of truth --------------------------------------------------------------------

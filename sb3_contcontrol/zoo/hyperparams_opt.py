@@ -14,7 +14,8 @@ every method
     ``net_arch``: one of [32], [64], [128], [64, 64] (thesis mode) or [64, 64], [256, 256],
     [400, 300] (replay mode)
     ``reward_scale`` log-uniform in [0.1, 300] (the value scale, see README)
-    replay mode: ``batch_size`` 2^5 .. 2^9, ``tau`` log-uniform in [0.001, 0.05]
+    replay mode: ``batch_size`` 2^5 .. 2^9, ``tau`` log-uniform in [0.001, 0.05], the hidden
+    units' ``activation_fn`` tanh or relu (thesis mode keeps the file's, tanh in every shipped file)
 the methods with an actor (all but Wire Fitting)
     β/α (``actor_rate_ratio``) log-uniform in [0.01, 1]; β follows α's schedule
 CACLA+Var
@@ -44,6 +45,7 @@ NET_ARCHS = {
     "256x256": [256, 256],
     "400x300": [400, 300],
 }
+ACTIVATIONS = {"tanh": "Tanh", "relu": "ReLU"}  # names in torch.nn
 THESIS_NET_ARCHS = ("32", "64", "128", "64x64")
 REPLAY_NET_ARCHS = ("64x64", "256x256", "400x300")
 
@@ -65,6 +67,10 @@ def convert_params(params: dict[str, Any]) -> dict[str, Any]:
     for name in ("n_wires", "smoothing", "relative_smoothing", "interpolation_points", "weight_function"):
         if name in params:
             policy_kwargs[name] = params.pop(name)
+    if "activation_fn" in params:
+        from torch import nn
+
+        policy_kwargs["activation_fn"] = getattr(nn, ACTIVATIONS[params.pop("activation_fn")])
     hyperparams["policy_kwargs"] = policy_kwargs
     hyperparams.update(params)  # exploration_std or the ε schedule, reward_scale, tau, variance_rate, actor_rule
     return hyperparams
@@ -98,6 +104,7 @@ def sample_params(
     if not online:
         trial.suggest_int("batch_size_pow", 5, 9)
         trial.suggest_float("tau", 0.001, 0.05, log=True)
+        trial.suggest_categorical("activation_fn", list(ACTIVATIONS))
     if algo == "cai-var":
         trial.suggest_float("variance_rate", 1e-4, 0.1, log=True)
     if algo == "wf":
@@ -117,3 +124,107 @@ def sample_params(
 def sampler(algo: str, online: bool = True, exploration: str | None = "gaussian") -> Callable[..., dict[str, Any]]:
     """The sampler of one algorithm name, for one mode and exploration (rl-zoo3 passes neither)."""
     return partial(sample_params, algo=algo, online=online, exploration=exploration)
+
+
+def _defaults(cls: type) -> dict[str, Any]:
+    """The keyword defaults of ``cls``'s constructor, following ``**kwargs`` up the classes."""
+    import inspect
+
+    defaults: dict[str, Any] = {}
+    for klass in cls.__mro__:
+        if "__init__" not in vars(klass):
+            continue
+        parameters = inspect.signature(vars(klass)["__init__"]).parameters
+        for name, parameter in parameters.items():
+            if parameter.default is not inspect.Parameter.empty:
+                defaults.setdefault(name, parameter.default)
+        if not any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values()):
+            break
+    return defaults
+
+
+def shipped_params(
+    entry: dict[str, Any], algo: str, online: bool = True, exploration: str | None = "gaussian"
+) -> dict[str, Any]:
+    """The inverse of :func:`convert_params`: a file entry as a trial's raw values, so that a study
+    can start from the shipped settings (``study.enqueue_trial``). Keys the sampler does not search
+    stay the file's in every trial; a value the search space cannot express raises ValueError.
+
+    :param entry: the file's entry (``load_entry``)
+    :param algo: the algorithm name
+    :param online: thesis mode's search space (False: replay mode's)
+    :param exploration: the sampler's exploration
+    :return: the raw values, named as :func:`sample_params` names them
+    """
+    from torch import nn
+
+    from sb3_contcontrol.zoo import ALGORITHMS
+    from sb3_contcontrol.zoo.config import parse_policy_kwargs
+
+    algorithm = ALGORITHMS[algo]
+    defaults = {**_defaults(algorithm), **entry}
+    policy = algorithm.policy_aliases[entry.get("policy", "MlpPolicy")]
+    policy_kwargs = parse_policy_kwargs(entry.get("policy_kwargs", "dict()"), algo)
+    policy_defaults = {**_defaults(policy), **policy_kwargs}
+
+    def rate(value: Any, name: str) -> tuple[float, str]:
+        if isinstance(value, str) and value.startswith("lin_"):
+            return float(value[4:]), "linear"
+        if isinstance(value, (int, float)):
+            return float(value), "constant"
+        raise ValueError(f"{name}={value!r}: the search space has constant and lin_ rates only")
+
+    params: dict[str, Any] = {}
+    params["learning_rate"], params["lr_schedule"] = rate(defaults["learning_rate"], "learning_rate")
+    if algo != "wf":
+        actor = defaults.get("actor_learning_rate")
+        if actor is None:
+            params["actor_rate_ratio"] = 1.0
+        else:
+            value, schedule = rate(actor, "actor_learning_rate")
+            if schedule != params["lr_schedule"]:
+                raise ValueError("actor_learning_rate: the search space gives β the schedule of α")
+            params["actor_rate_ratio"] = value / params["learning_rate"]
+    params["one_minus_gamma"] = 1 - float(defaults["gamma"])
+    if exploration == "gaussian":
+        params["exploration_std"] = float(defaults["exploration_std"])
+    elif exploration == "epsilon_greedy":
+        params["exploration_final_eps"] = float(defaults["exploration_final_eps"])
+        params["exploration_fraction"] = float(defaults["exploration_fraction"])
+    arch = {tuple(value): key for key, value in NET_ARCHS.items()}.get(tuple(policy_defaults.get("net_arch") or ()))
+    if arch is None:
+        raise ValueError(f"net_arch={policy_defaults.get('net_arch')!r} is not one of {list(NET_ARCHS.values())}")
+    params["net_arch"] = arch
+    params["reward_scale"] = float(defaults["reward_scale"])
+    policy_keys = {"net_arch"}
+    if not online:
+        batch_size = int(defaults["batch_size"])
+        if batch_size & (batch_size - 1):
+            raise ValueError(f"batch_size={batch_size}: the search space has powers of 2 only")
+        params["batch_size_pow"] = batch_size.bit_length() - 1
+        params["tau"] = float(defaults["tau"])
+        names = {getattr(nn, name): key for key, name in ACTIVATIONS.items()}
+        activation = policy_defaults["activation_fn"]
+        if activation not in names:
+            raise ValueError(f"activation_fn={activation!r} is not one of {list(ACTIVATIONS)}")
+        params["activation_fn"] = names[activation]
+        policy_keys.add("activation_fn")
+    if algo == "cai-var":
+        params["variance_rate"] = float(defaults["variance_rate"])
+    if algo == "wf":
+        policy_keys |= {"n_wires", "smoothing", "relative_smoothing"}
+        params["n_wires"] = int(policy_defaults["n_wires"])
+        params["smoothing"] = float(policy_defaults["smoothing"])
+        params["relative_smoothing"] = bool(policy_defaults["relative_smoothing"])
+        params["advantage_scaling"] = float(defaults["advantage_scaling"])
+        if online:
+            params["online_target_tau"] = defaults["online_target_tau"]
+    if algo in ("ia", "ia-delayed"):
+        policy_keys |= {"interpolation_points", "weight_function"}
+        params["interpolation_points"] = int(policy_defaults["interpolation_points"])
+        params["weight_function"] = str(policy_defaults["weight_function"])
+        params["actor_rule"] = str(defaults["actor_rule"])
+    lost = sorted(set(policy_kwargs) - policy_keys)
+    if lost:
+        raise ValueError(f"policy_kwargs {lost}: a trial's sampled policy_kwargs would drop them")
+    return params
