@@ -1,0 +1,96 @@
+"""Thesis mode learns the same numbers, bit for bit, whatever is done to make it faster.
+
+A fingerprint is a hash of every parameter (and the learning state kept beside them) after a
+fixed-seed run of 2,000 steps on the cart pole (survival reward: a reward on every step, and
+episodes that end). They were recorded before any change to the hot path, for every variant,
+both explorations, one and two envs, plus VecNormalize and the thesis-mode options that take
+their own branch. A speed-up that changes a fingerprint changes the method: it needs its own
+reason and a deliberate re-recording:
+
+    python -m tests.test_fingerprints --write
+
+The figures depend on torch's CPU kernels: they hold for this machine's torch (the one
+constraints.txt pins); another build of torch may round differently.
+"""
+
+import hashlib
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+import torch as th
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.vec_env import VecNormalize
+
+from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates, InterpolatingActors, WireFitting
+
+FILE = Path(__file__).with_name("fingerprints.json")
+STEPS = 2000
+
+VARIANTS: dict[str, tuple[type, dict[str, Any]]] = {
+    "wf": (WireFitting, {"learning_rate": 1e-3}),  # its preset's 0.01 runs away on this task (README)
+    "adhdp": (ADHDP, {}),
+    "adhdp-delayed": (ADHDP, {"actor_update_probability": DelayedActorUpdates()}),
+    "ia": (InterpolatingActors, {}),
+    "ia-delayed": (InterpolatingActors, {"actor_update_probability": DelayedActorUpdates()}),
+    "cai": (CAI, {}),
+    "cai-var": (CAI, {"variance": True}),
+}
+# The branches of thesis mode that the grid of variants x explorations x envs does not reach.
+EXTRAS: dict[str, tuple[str, dict[str, Any], bool]] = {
+    "cai/vecnormalize": ("cai", {}, True),
+    "adhdp/linear-actor": ("adhdp", {"policy_kwargs": {"net_arch": [64], "actor_output": "linear"}}, False),
+    "adhdp/linear-actor-raw-center": (
+        "adhdp",
+        {"policy_kwargs": {"net_arch": [64], "actor_output": "linear"}, "exploration_center": "raw"},
+        False,
+    ),
+    "wf/target-advantage": ("wf", {"online_target_tau": 0.01, "advantage_scaling": 0.5}, False),
+    "ia/gradient-rule": ("ia", {"actor_rule": "gradient", "reward_scale": 10.0}, False),
+}
+
+
+def cases() -> dict[str, tuple[str, dict[str, Any], int, bool]]:
+    grid = {
+        f"{variant}/{exploration}/{n_envs}env": (variant, {"exploration": exploration}, n_envs, False)
+        for variant in VARIANTS
+        for exploration in ("gaussian", "epsilon_greedy")
+        for n_envs in (1, 2)
+    }
+    return {**grid, **{name: (variant, kwargs, 1, normalize) for name, (variant, kwargs, normalize) in EXTRAS.items()}}
+
+
+def fingerprint(variant: str, kwargs: dict[str, Any], n_envs: int, normalize: bool) -> str:
+    algorithm, variant_kwargs = VARIANTS[variant]
+    env = make_vec_env("ThesisCartPole-v0", n_envs=n_envs, seed=0, env_kwargs={"reward_mode": "survival"})
+    if normalize:
+        env = VecNormalize(env)
+    settings = {**algorithm.presets["thesis"], "policy_kwargs": {"net_arch": [64]}, **variant_kwargs, **kwargs}
+    model = algorithm("MlpPolicy", env, seed=0, **settings)
+    model.learn(STEPS)
+    digest = hashlib.sha256()
+    for name, tensor in model.policy.state_dict().items():
+        digest.update(name.encode())
+        digest.update(tensor.detach().cpu().numpy().tobytes())
+    state = [model.num_timesteps, model._n_updates, model._episode_num, getattr(model, "td_error_variance", None)]
+    digest.update(repr(state).encode())
+    if normalize:
+        digest.update(env.obs_rms.mean.tobytes() + env.ret_rms.var.tobytes())
+    return digest.hexdigest()[:20]
+
+
+@pytest.mark.parametrize("name", list(cases()))
+def test_thesis_mode_learns_the_recorded_numbers(name):
+    recorded = json.loads(FILE.read_text())
+    assert name in recorded, f"no fingerprint recorded for {name}: python -m tests.test_fingerprints --write"
+    assert fingerprint(*cases()[name]) == recorded[name]
+
+
+if __name__ == "__main__":
+    if sys.argv[1:] != ["--write"]:
+        sys.exit("usage: python -m tests.test_fingerprints --write  (re-records every fingerprint)")
+    th.set_num_threads(1)
+    FILE.write_text(json.dumps({name: fingerprint(*case) for name, case in cases().items()}, indent=1) + "\n")
+    print(f"wrote {FILE}")
