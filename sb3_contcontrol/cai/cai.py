@@ -137,45 +137,35 @@ class CAI(ThesisOffPolicyAlgorithm):
         self._record_td_statistics(float(np.mean(td_errors)), float(np.mean(updated_fractions)))
 
     def _train_online(self) -> None:
-        """Thesis mode: one update from this step's transition(s), plain SGD."""
+        """Thesis mode: one update from this step's transition(s), plain SGD.
+
+        The gradients are the closed form of the networks' backward pass (``common/closed_form.py``,
+        equal to autograd's bit for bit), or autograd itself for networks that have none."""
         self._n_updates += 1
         obs_and_next, actions, rewards, bootstrap = self._take_online_transition()
         critic_lr, actor_lr = self._current_learning_rates()
         n = actions.shape[0]
         obs = obs_and_next[:n]
 
-        both_values = self.critic(obs_and_next)
-        values, next_values = both_values[:n], both_values[n:].detach()
+        both_values, critic_cache = self._critic_form.forward(obs_and_next)
+        values, next_values = both_values[:n], both_values[n:]
         # δ = r + γ (1 - done) V(s') - V(s)
-        td_error = rewards + bootstrap * next_values - values.detach()
-        td_values = td_error.numpy(force=True).ravel()
+        td_error = rewards + bootstrap * next_values - values
+        td_values = td_error.numpy().ravel()
         counts = self._actor_update_counts(td_values)
         repeats = int(counts.max())
         update_actor = repeats > 0 and self._draw_actor_update()
-        if not update_actor:
-            # Critic, TD(0) (eq. 3.4): θ_V ← θ_V + α δ ∂V(s)/∂θ_V
-            directions = th.autograd.grad(values, self._critic_params, grad_outputs=td_error)
-            self._sgd_step(self._critic_params, directions, critic_lr)
+        # Critic, TD(0) (eq. 3.4): θ_V ← θ_V + α δ ∂V(s)/∂θ_V (V(s') is the target: its rows get no gradient)
+        critic_grad = th.zeros_like(both_values)
+        critic_grad[:n] = td_error
+        self._sgd_step(self._critic_params, self._critic_form.backward(critic_cache, critic_grad)[0], critic_lr)
         for repeat in range(repeats if update_actor else 0):
-            policy_actions = self.actor(obs)
+            policy_actions, actor_cache = self._actor_form.forward(obs)
             # Actor, only where δ > 0: θ_A ← θ_A + β (a - A(s)) ∂A(s)/∂θ_A
-            actor_direction = actions - policy_actions.detach()
+            actor_direction = actions - policy_actions
             if n > 1:
                 actor_direction = actor_direction * th.as_tensor(counts > repeat, device=self.device).view(-1, 1)
-            if repeat == 0:
-                # The critic's TD(0) step and the first actor step come from one backward pass:
-                # the networks share no parameters, so this equals two separate updates.
-                directions = th.autograd.grad(
-                    (values, policy_actions),
-                    self._critic_params + self._actor_params,
-                    grad_outputs=(td_error, actor_direction),
-                )
-                n_critic = len(self._critic_params)
-                self._sgd_step(self._critic_params, directions[:n_critic], critic_lr)
-                self._sgd_step(self._actor_params, directions[n_critic:], actor_lr)
-            else:
-                directions = th.autograd.grad(policy_actions, self._actor_params, grad_outputs=actor_direction)
-                self._sgd_step(self._actor_params, directions, actor_lr)
+            self._sgd_step(self._actor_params, self._actor_form.backward(actor_cache, actor_direction)[0], actor_lr)
         self._record_td_statistics(float(td_values.mean()), float(np.mean(counts > 0)) if update_actor else 0.0, True)
 
     def _record_td_statistics(self, td_error: float, updated_fraction: float, mean: bool = False) -> None:

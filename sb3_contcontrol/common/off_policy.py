@@ -13,6 +13,7 @@ from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, ReplayBufferSamples, Schedule
 from stable_baselines3.common.utils import FloatSchedule, LinearSchedule, update_learning_rate
 
+from sb3_contcontrol.common.closed_form import NetworkForm
 from sb3_contcontrol.common.policies import ActorCriticPolicy
 from sb3_contcontrol.common.schedules import DelayedActorUpdates, ExponentialSchedule
 
@@ -252,6 +253,13 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         self.critic_target = self.policy.critic_target
         self._actor_params = list(self.actor.parameters())
         self._critic_params = list(self.critic.parameters())
+        self._create_forms()
+
+    def _create_forms(self) -> None:
+        """Thesis mode's forward/backward of the actor and the critic (closed form where there is one)."""
+        actor_net = getattr(self.actor, "mu", None)
+        self._actor_form = NetworkForm(self.actor, actor_net) if actor_net is not None else None
+        self._critic_form = NetworkForm(self.critic, self.critic.value_net)
 
     def _excluded_save_params(self) -> list[str]:
         return [
@@ -262,6 +270,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             "critic_target",
             "_actor_params",
             "_critic_params",
+            "_actor_form",
+            "_critic_form",
             "_online_transition",
         ]
 
@@ -299,11 +309,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         if self.num_timesteps < learning_starts:
             return super()._sample_action(learning_starts, action_noise, n_envs)
         observation = th.as_tensor(self._last_obs, device=self.device)
-        with th.no_grad():
-            if self.exploration_center == "raw" and getattr(self.policy, "actor", None) is not None:
-                scaled_action = self.policy.actor(observation).cpu().numpy()  # A(s), possibly outside [-1, 1]
-            else:
-                scaled_action = self.policy._predict(observation).cpu().numpy()  # clip(A(s))
+        scaled_action = self._exploration_center_action(observation).cpu().numpy()
         if self.exploration == "gaussian" and self.exploration_std > 0:
             scaled_action = scaled_action + np.random.normal(0.0, self.exploration_std, scaled_action.shape)
         elif self.exploration == "epsilon_greedy":
@@ -314,6 +320,18 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             scaled_action = scaled_action + action_noise()
         buffer_action = np.clip(scaled_action, -1.0, 1.0).astype(np.float32)
         return self.policy.unscale_action(buffer_action), buffer_action
+
+    def _exploration_center_action(self, observation: th.Tensor) -> th.Tensor:
+        """What exploration is added to: clip(A(s)), the greedy action, or with ``exploration_center="raw"``
+        the actor's unclipped A(s). Through the actor's closed form when it has one (the same numbers)."""
+        form = self._actor_form
+        if form is not None and form.mlp is not None:
+            action = self.actor.from_net_output(form.mlp.forward(observation)[0])  # A(s), possibly outside [-1, 1]
+            return action if self.exploration_center == "raw" else action.clamp(-1.0, 1.0)
+        with th.no_grad():
+            if self.exploration_center == "raw" and getattr(self.policy, "actor", None) is not None:
+                return self.policy.actor(observation)
+            return self.policy._predict(observation)
 
     def _on_step(self) -> None:
         if self.exploration == "epsilon_greedy":

@@ -87,8 +87,12 @@ class Actor(BasePolicy):
         """Size of the network's output: one number per action dimension."""
         return int(self.action_space.shape[0])
 
+    def from_net_output(self, output: th.Tensor) -> th.Tensor:
+        """A(s) from the output of ``mu`` (the identity here; an interpolating actor interpolates)."""
+        return output
+
     def forward(self, obs: th.Tensor) -> th.Tensor:
-        return self.mu(self.extract_features(obs, self.features_extractor))
+        return self.from_net_output(self.mu(self.extract_features(obs, self.features_extractor)))
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
         return self(observation).clamp(-1.0, 1.0)

@@ -82,6 +82,10 @@ class InterpolatingActor(Actor):
         """A = Σ_i f(y_i) v_i / Σ_j f(y_j) per action dimension, shape (batch, action_dim)."""
         return (f_y * self.action_values).sum(dim=2) / f_y.sum(dim=2)
 
+    def from_net_output(self, output: th.Tensor) -> th.Tensor:
+        """A(s) from ``mu``'s output y: the interpolation of f(y)."""
+        return self.interpolate(self.f(output.view(-1, self.action_dim, self.interpolation_points)))
+
     def forward(self, obs: th.Tensor) -> th.Tensor:
         # A convex combination of values in [-1, 1], so the greedy action needs no clipping.
         return self.interpolate(self.f(self.outputs(obs)))

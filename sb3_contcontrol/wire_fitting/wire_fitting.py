@@ -96,6 +96,7 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         self.q_net = self.policy.q_net
         self.q_net_target = self.policy.q_net_target
         self._q_params = list(self.q_net.parameters())
+        self._actor_form = None  # no actor: the greedy action is the best wire's
 
     def _excluded_save_params(self) -> list[str]:
         return [*super()._excluded_save_params(), "q_net", "q_net_target", "_q_params"]

@@ -1,0 +1,51 @@
+"""The closed-form backward pass of thesis mode equals autograd's, bit for bit."""
+
+import pytest
+import torch as th
+from stable_baselines3.common.torch_layers import create_mlp
+from torch import nn
+
+from sb3_contcontrol.common.closed_form import ClosedFormMLP, closed_form
+from sb3_contcontrol.common.policies import MLP
+
+
+@pytest.mark.parametrize("activation", [nn.Tanh, nn.ReLU])
+@pytest.mark.parametrize("hidden", [[64], [32, 16], []])
+@pytest.mark.parametrize("batch", [1, 2, 5])
+@pytest.mark.parametrize("outputs", [1, 3])
+def test_gradients_equal_autograds_bit_for_bit(activation, hidden, batch, outputs):
+    th.manual_seed(batch + 10 * outputs + len(hidden))
+    net = MLP(*create_mlp(6, outputs, hidden, activation))
+    x = th.randn(batch, 6, requires_grad=True)
+    grad_out = th.randn(batch, outputs)
+    expected = th.autograd.grad(net(x), [*net.parameters(), x], grad_outputs=grad_out)
+
+    form = ClosedFormMLP(net)
+    y, cache = form.forward(x.detach())
+    assert th.equal(y, net(x).detach())
+    grads, input_grad = form.backward(cache, grad_out, input_grad=True)
+    assert len(grads) == len(list(net.parameters()))
+    for got, want in zip([*grads, input_grad], expected, strict=True):
+        assert got.shape == want.shape and th.equal(got, want)
+
+
+def test_the_closed_form_follows_in_place_updates_of_the_parameters():
+    net = MLP(*create_mlp(3, 1, [8], nn.Tanh))
+    form = ClosedFormMLP(net)
+    x = th.randn(2, 3)
+    with th.no_grad():
+        net[0].weight.add_(1.0)
+    assert th.equal(form.forward(x)[0], net(x).detach())
+
+
+def test_what_has_no_closed_form_keeps_autograd():
+    with pytest.raises(TypeError, match="Sigmoid"):
+        ClosedFormMLP(nn.Sequential(nn.Linear(3, 4), nn.Sigmoid(), nn.Linear(4, 1)))
+    with pytest.raises(TypeError, match="bias"):
+        ClosedFormMLP(nn.Sequential(nn.Linear(3, 4, bias=False)))
+    from sb3_contcontrol import CAI
+
+    model = CAI("MlpPolicy", "ThesisTracking-v0", online=True, policy_kwargs={"net_arch": [8]})
+    assert closed_form(model.critic, model.critic.value_net) is not None
+    model.critic.register_forward_hook(lambda *args: None)  # a hook would not run: autograd it is
+    assert closed_form(model.critic, model.critic.value_net) is None
