@@ -47,6 +47,27 @@ EXTRAS: dict[str, tuple[str, dict[str, Any], bool]] = {
         {"policy_kwargs": {"net_arch": [64], "actor_output": "linear"}, "exploration_center": "raw"},
         False,
     ),
+    "adhdp/linear-actor-clipped-gradient": (
+        "adhdp",
+        {"policy_kwargs": {"net_arch": [64], "actor_output": "linear"}, "actor_gradient": "clipped"},
+        False,
+    ),
+    "adhdp/linear-actor-straight-through": (
+        "adhdp",
+        {"policy_kwargs": {"net_arch": [64], "actor_output": "linear"}, "actor_gradient": "straight_through"},
+        False,
+    ),
+    "ia/square-5-points": (
+        "ia",
+        {"policy_kwargs": {"net_arch": [64], "weight_function": "square", "interpolation_points": 5}},
+        False,
+    ),
+    "ia/square-gradient-rule": (
+        "ia",
+        {"policy_kwargs": {"net_arch": [64], "weight_function": "square"}, "actor_rule": "gradient"},
+        False,
+    ),
+    "cai/relu-two-layers": ("cai", {"policy_kwargs": {"net_arch": [32, 32], "activation_fn": th.nn.ReLU}}, False),
     "wf/target-advantage": ("wf", {"online_target_tau": 0.01, "advantage_scaling": 0.5}, False),
     "ia/gradient-rule": ("ia", {"actor_rule": "gradient", "reward_scale": 10.0}, False),
 }
