@@ -49,3 +49,51 @@ def test_what_has_no_closed_form_keeps_autograd():
     assert closed_form(model.critic, model.critic.value_net) is not None
     model.critic.register_forward_hook(lambda *args: None)  # a hook would not run: autograd it is
     assert closed_form(model.critic, model.critic.value_net) is None
+
+
+@pytest.mark.parametrize("name", ["exp", "square"])
+def test_interpolation_and_weight_backward_equal_autograds(name):
+    from sb3_contcontrol.interpolating_actors.interpolating_actors import (
+        interpolation_backward,
+        weight_function_backward,
+    )
+    from sb3_contcontrol.interpolating_actors.policies import weight_function
+
+    th.manual_seed(3)
+    y = th.randn(4, 2, 5, requires_grad=True)
+    values = th.linspace(-1.0, 1.0, 5)
+    f_y = weight_function(y, name)
+    grad = th.randn(4, 2)
+    (expected,) = th.autograd.grad((f_y * values).sum(dim=2) / f_y.sum(dim=2), y, grad_outputs=grad)
+    with th.no_grad():
+        dq_df = interpolation_backward(f_y, values, grad)
+        got = weight_function_backward(y, f_y, dq_df, name)
+    assert th.equal(got, expected)
+
+
+LINEAR = {"net_arch": [16], "actor_output": "linear"}
+
+
+def test_both_paths_of_a_thesis_mode_update_learn_the_same_numbers():
+    """Every method's closed-form update against its autograd path (forms switched off), same seed."""
+    from sb3_contcontrol import ADHDP, CAI, InterpolatingActors
+
+    cases = [
+        (CAI, {"variance": True}),
+        # A linear actor with a large β steps outside [-1, 1], where the three actor gradients differ.
+        (ADHDP, {"actor_gradient": "clipped", "actor_learning_rate": 0.5, "policy_kwargs": LINEAR}),
+        (ADHDP, {"actor_gradient": "straight_through", "actor_learning_rate": 0.5, "policy_kwargs": LINEAR}),
+        (InterpolatingActors, {"policy_kwargs": {"net_arch": [16, 8], "weight_function": "square"}}),
+        (InterpolatingActors, {"actor_rule": "gradient"}),
+    ]
+    for algorithm, kwargs in cases:
+        trained = []
+        for closed in (True, False):
+            settings = {**algorithm.presets["thesis"], "policy_kwargs": {"net_arch": [16]}, **kwargs}
+            model = algorithm("MlpPolicy", "ThesisTracking-v0", seed=5, **settings)
+            assert model._actor_form.mlp is not None and model._critic_form.mlp is not None
+            if not closed:
+                model._actor_form.mlp = model._critic_form.mlp = None
+            trained.append(list(model.learn(300).policy.parameters()))
+        for a, b in zip(*trained, strict=True):
+            assert th.equal(a, b), (algorithm.__name__, kwargs)

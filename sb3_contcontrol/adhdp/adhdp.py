@@ -143,21 +143,22 @@ class ADHDP(ThesisOffPolicyAlgorithm):
         self.logger.record("train/actor_update_fraction", np.mean(actor_updates))
 
     def _train_online(self) -> None:
-        """Thesis mode: one update from this step's transition(s), plain SGD."""
+        """Thesis mode: one update from this step's transition(s), plain SGD.
+
+        The gradients are the closed form of the networks' backward pass (``common/closed_form.py``,
+        equal to autograd's bit for bit), or autograd itself for networks that have none."""
         self._n_updates += 1
         obs_and_next, actions, rewards, bootstrap = self._take_online_transition()
         critic_lr, actor_lr = self._current_learning_rates()
         n = actions.shape[0]
         obs, next_obs = obs_and_next[:n], obs_and_next[n:]
 
-        with th.no_grad():
-            next_q = self.critic(next_obs, self.actor(next_obs).clamp(-1.0, 1.0))
-        q_value = self.critic(obs, actions)
+        next_q, _ = self._critic_form.forward(next_obs, self._actor_action(next_obs).clamp(-1.0, 1.0))
+        q_value, critic_cache = self._critic_form.forward(obs, actions)
         # δ = r + γ (1 - done) Q(s', A(s')) - Q(s, a)
-        td_error = rewards + bootstrap * next_q - q_value.detach()
+        td_error = rewards + bootstrap * next_q - q_value
         # Critic: θ_Q ← θ_Q + α δ ∂Q(s, a)/∂θ_Q
-        directions = th.autograd.grad(q_value, self._critic_params, grad_outputs=td_error)
-        self._sgd_step(self._critic_params, directions, critic_lr)
+        self._sgd_step(self._critic_params, self._critic_form.backward(critic_cache, td_error)[0], critic_lr)
 
         update_actor = self._draw_actor_update()
         if update_actor:
@@ -166,10 +167,34 @@ class ADHDP(ThesisOffPolicyAlgorithm):
         self.logger.record_mean("train/td_error", float(td_error.mean()))
         self.logger.record_mean("train/actor_update_fraction", float(update_actor))
 
+    def _actor_action(self, observations: th.Tensor) -> th.Tensor:
+        """A(s), unclipped and detached."""
+        if self._actor_form.mlp is not None:
+            return self.actor.from_net_output(self._actor_form.mlp.forward(observations)[0])
+        with th.no_grad():
+            return self.actor(observations)
+
+    def _dq_da(self, observations: th.Tensor, actions: th.Tensor) -> th.Tensor:
+        """∂Q(s, a)/∂a at the given actions, for each sample (the gradient of Σ Q over the batch)."""
+        q_value, cache = self._critic_form.forward(observations, actions)
+        return self._critic_form.backward(cache, th.ones_like(q_value), action_grad=True, params=False)[1]
+
     def _actor_loss(self, observations: th.Tensor) -> th.Tensor:
         """Replay mode's actor loss (eq. 3.5): ascend Q(s, A(s)); only the actor's optimizer steps."""
         return -self._policy_q(observations).mean()
 
     def _actor_directions(self, observations: th.Tensor) -> tuple[th.Tensor, ...]:
         """Thesis mode's actor step direction (eq. 3.5), ∂Q(s, A(s))/∂A(s) · ∂A(s)/∂θ_A, summed over the envs."""
-        return th.autograd.grad(self._policy_q(observations).sum(), self._actor_params)
+        if self._actor_form.mlp is None or self._critic_form.mlp is None:
+            return th.autograd.grad(self._policy_q(observations).sum(), self._actor_params)
+        policy_actions, actor_cache = self._actor_form.forward(observations)
+        if self.actor_gradient == "raw":
+            dq_da = self._dq_da(observations, policy_actions)
+        else:
+            clipped = policy_actions.clamp(-1.0, 1.0)
+            if self.actor_gradient == "clipped":  # ClampBackward: no gradient where A(s) is outside [-1, 1]
+                inside = (policy_actions >= -1.0).logical_and_(policy_actions <= 1.0)
+                dq_da = th.where(inside, self._dq_da(observations, clipped), 0.0)
+            else:  # straight-through: Q's gradient at clip(A(s)) passed to A(s) unchanged
+                dq_da = self._dq_da(observations, policy_actions + (clipped - policy_actions))
+        return tuple(self._actor_form.backward(actor_cache, dq_da)[0])

@@ -61,21 +61,22 @@ class ClosedFormMLP:
         return x, cache
 
     def backward(
-        self, cache: list[th.Tensor], grad: th.Tensor, input_grad: bool = False
+        self, cache: list[th.Tensor], grad: th.Tensor, input_grad: bool = False, params: bool = True
     ) -> tuple[list[th.Tensor], th.Tensor | None]:
-        """Gradients of Σ grad ⊙ output: one per parameter (in ``parameters()`` order) and, with
-        ``input_grad``, the input's. Each step is the kernel of autograd's backward function:
-        addmm's (``grad.t().mm(x)`` for W, ``grad.sum(0)`` for b, ``grad.mm(W)`` for x), TanhBackward's
-        ``tanh_backward(grad, h)`` and ReluBackward's ``threshold_backward(grad, h, 0)``."""
+        """Gradients of Σ grad ⊙ output: one per parameter (in ``parameters()`` order; none without
+        ``params``) and, with ``input_grad``, the input's. Each step is the kernel of autograd's
+        backward function: addmm's (``grad.t().mm(x)`` for W, ``grad.sum(0)`` for b, ``grad.mm(W)``
+        for x), TanhBackward's ``tanh_backward(grad, h)`` and ReluBackward's ``threshold_backward(grad, h, 0)``."""
         grads: list[th.Tensor] = []
         last = len(self.layers) - 1
         with th.no_grad():
             for index in range(last, -1, -1):
-                kind, params = self.layers[index]
+                kind, layer_params = self.layers[index]
                 if kind == "linear":
-                    weight, _ = params
-                    grads.append(grad.sum(0))
-                    grads.append(grad.t().mm(cache[index]))
+                    weight, _ = layer_params
+                    if params:
+                        grads.append(grad.sum(0))
+                        grads.append(grad.t().mm(cache[index]))
                     if index > 0 or input_grad:
                         grad = grad.mm(weight)
                 elif kind == "tanh":
@@ -141,14 +142,14 @@ class NetworkForm:
         return output.detach(), (output, actions)
 
     def backward(
-        self, cache: Any, grad: th.Tensor, action_grad: bool = False
+        self, cache: Any, grad: th.Tensor, action_grad: bool = False, params: bool = True
     ) -> tuple[list[th.Tensor], th.Tensor | None]:
         if self.mlp is not None:
-            grads, input_grad = self.mlp.backward(cache, grad, input_grad=action_grad)
-            if input_grad is not None:
+            grads, input_grad = self.mlp.backward(cache, grad, input_grad=action_grad, params=params)
+            if input_grad is not None:  # CatBackward: the action's columns of the input's gradient
                 input_grad = input_grad.narrow(1, input_grad.shape[1] - self.action_dim, self.action_dim)
             return grads, input_grad
         output, actions = cache
-        inputs = self.params + ([actions] if action_grad else [])
+        inputs = (self.params if params else []) + ([actions] if action_grad else [])
         grads = list(th.autograd.grad(output, inputs, grad_outputs=grad))
         return (grads[:-1], grads[-1]) if action_grad else (grads, None)

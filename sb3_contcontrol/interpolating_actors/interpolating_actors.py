@@ -96,6 +96,8 @@ class InterpolatingActors(ADHDP):
 
     def _actor_directions(self, observations: th.Tensor) -> tuple[th.Tensor, ...]:
         """Thesis mode's actor step direction, summed over the envs."""
+        if self._actor_form.mlp is not None and self._critic_form.mlp is not None:
+            return self._closed_form_actor_directions(observations)
         f_y = self.actor.f(self.actor.outputs(observations))
         self._record_weights(f_y)
         if self.actor_rule == "gradient":
@@ -105,3 +107,38 @@ class InterpolatingActors(ADHDP):
         # eq. 3.7: Σ_j (target_scaled_j - f(y_j)) f'(y_j) ∂y_j/∂θ_A
         scaled_targets = self._scaled_targets(observations, f_y)
         return th.autograd.grad(f_y, self._actor_params, grad_outputs=scaled_targets - f_y.detach())
+
+    def _closed_form_actor_directions(self, observations: th.Tensor) -> tuple[th.Tensor, ...]:
+        """The same directions as the autograd path above, from the closed forms of the networks and of
+        the interpolation (equal bit for bit; tests/test_closed_form.py)."""
+        y, actor_cache = self._actor_form.forward(observations)
+        actor = self.actor
+        y = y.view(-1, actor.action_dim, actor.interpolation_points)
+        f_y = actor.f(y)
+        self._record_weights(f_y)
+        # ∂Q(s, A(s))/∂f(y_j), through A = Σ_i f(y_i) v_i / Σ_j f(y_j)
+        dq_df = interpolation_backward(f_y, actor.action_values, self._dq_da(observations, actor.interpolate(f_y)))
+        if self.actor_rule == "gradient":
+            direction = dq_df  # eq. 3.6
+        else:
+            # eq. 3.7: target_scaled_j - f(y_j), target_j = f(y_j) + ∂Q/∂f(y_j)
+            targets = (f_y + dq_df).clamp_min(self.min_target)
+            direction = targets / targets.sum(dim=2, keepdim=True) - f_y
+        grad_y = weight_function_backward(y, f_y, direction, actor.weight_function)
+        return tuple(self._actor_form.backward(actor_cache, grad_y.reshape(y.shape[0], -1))[0])
+
+
+def interpolation_backward(f_y: th.Tensor, values: th.Tensor, grad: th.Tensor) -> th.Tensor:
+    """∂/∂f(y) of Σ grad ⊙ A, A = Σ_i f(y_i) v_i / Σ_j f(y_j), with autograd's kernels (DivBackward,
+    SumBackward, MulBackward): ∂A/∂f(y_j) = (v_j - A) / Σ_k f(y_k)."""
+    numerator, denominator = (f_y * values).sum(dim=2), f_y.sum(dim=2)
+    grad_numerator = grad / denominator
+    grad_denominator = -grad * ((numerator / denominator) / denominator)
+    return grad_numerator.unsqueeze(2).expand(f_y.shape) * values + grad_denominator.unsqueeze(2).expand(f_y.shape)
+
+
+def weight_function_backward(y: th.Tensor, f_y: th.Tensor, grad: th.Tensor, name: str) -> th.Tensor:
+    """∂/∂y of Σ grad ⊙ f(y): f' = e^y = f(y) for exp (ExpBackward), 2y for y·y (MulBackward, both factors)."""
+    if name == "exp":
+        return grad * f_y
+    return grad * y + grad * y
