@@ -1,92 +1,139 @@
-"""Thesis-mode throughput: steps per second (collection plus update) against SB3's DDPG.
+"""Throughput of the thesis's methods against SB3's DDPG (thesis mode) or TD3 (replay mode).
 
-    python -m benchmarks.speed --steps 5000 --rounds 5
+    python -m benchmarks.speed --mode thesis --steps 5000 --rounds 5
+    python -m benchmarks.speed --mode replay --steps 3000 --rounds 3
+    python -m benchmarks.speed --rss 100000          # peak memory of a 100,000-step run of each
+    python -m benchmarks.speed --profile CAI         # where one method's time goes
 
-Every method runs with the same network size (two hidden layers of 64) on the same task;
-DDPG gets batch size 1, buffer size 1, learning from the first step and tau = 1 (its target
-copies equal the online networks), i.e. as close to online learning as SB3's DDPG goes. The
-methods are timed in turns within each round, so that a slow moment of this shared machine
-hits all of them alike; the figure reported is the median over rounds of each method's
-steps/s divided by DDPG's in the same round.
+Thesis mode: every method with its thesis-mode preset and one hidden layer of 64 units; DDPG
+as close to online learning as SB3's DDPG goes (batch size 1, buffer size 1, learning from the
+first step, τ = 1, so its target copies equal the online networks), the same network.
+Replay mode: every method with its replay-mode preset against TD3, both with two hidden layers
+of 64 and minibatches of 256 (100 random steps first, one gradient step per env step).
+
+Steps per second count collection and update together (``model.learn``), on one core, on
+ThesisCartPole-v0 by default. The methods run in turns within each round, so that a slow
+moment of this shared machine hits all of them alike; each figure reported is the median over
+rounds of a method's steps/s divided by the baseline's in the same round.
 """
 
 import argparse
+import cProfile
+import pstats
+import resource
 import statistics
+import subprocess
+import sys
 import time
 from collections.abc import Callable
 from typing import Any
 
 import torch as th
-from stable_baselines3 import DDPG
+from stable_baselines3 import DDPG, TD3
 
 from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates, InterpolatingActors, WireFitting
 
-NET_ARCH = [64, 64]
+NETS = {"thesis": [64], "replay": [64, 64]}
+BATCH = {"thesis": 1, "replay": 256}
+
+VARIANTS: dict[str, tuple[type, dict[str, Any]]] = {
+    "CAI": (CAI, {}),
+    "CAI+Var": (CAI, {"variance": True}),
+    "ADHDP": (ADHDP, {}),
+    "ADHDP delayed": (ADHDP, {"actor_update_probability": DelayedActorUpdates()}),
+    "Wire Fitting": (WireFitting, {}),
+    "Interpolating Actors": (InterpolatingActors, {}),
+    "Interpolating Actors delayed": (InterpolatingActors, {"actor_update_probability": DelayedActorUpdates()}),
+}
 
 
-def thesis_methods() -> dict[str, Callable[[str], Any]]:
-    def thesis(algorithm: type, **kwargs: Any) -> Callable[[str], Any]:
-        settings = {**algorithm.presets["thesis"], "policy_kwargs": {"net_arch": NET_ARCH}, **kwargs}
-        return lambda env_id: algorithm("MlpPolicy", env_id, seed=0, **settings)
+def make_method(name: str, mode: str) -> Callable[[str], Any]:
+    """A constructor of one method (or the mode's baseline) on an env id."""
+    net = {"net_arch": NETS[mode]}
+    if name == "DDPG":
+        return lambda env_id: DDPG(
+            "MlpPolicy", env_id, buffer_size=1, batch_size=1, learning_starts=0, tau=1.0, policy_kwargs=net, seed=0
+        )
+    if name == "TD3":
+        return lambda env_id: TD3("MlpPolicy", env_id, batch_size=BATCH["replay"], policy_kwargs=net, seed=0)
+    algorithm, kwargs = VARIANTS[name]
+    settings = {**algorithm.presets[mode], "policy_kwargs": net, **kwargs}
+    if mode == "replay":
+        settings["batch_size"] = BATCH["replay"]
+    return lambda env_id: algorithm("MlpPolicy", env_id, seed=0, **settings)
 
-    return {
-        "CAI": thesis(CAI),
-        "CAI+Var": thesis(CAI, variance=True),
-        "ADHDP": thesis(ADHDP),
-        "ADHDP delayed": thesis(ADHDP, actor_update_probability=DelayedActorUpdates()),
-        "Wire Fitting": thesis(WireFitting),
-        "Interpolating Actors": thesis(InterpolatingActors),
-        "Interpolating Actors delayed": thesis(InterpolatingActors, actor_update_probability=DelayedActorUpdates()),
-    }
 
-
-def ddpg(env_id: str) -> DDPG:
-    return DDPG(
-        "MlpPolicy",
-        env_id,
-        buffer_size=1,
-        batch_size=1,
-        learning_starts=0,
-        tau=1.0,
-        policy_kwargs={"net_arch": NET_ARCH},
-        seed=0,
-    )
+def baseline(mode: str) -> str:
+    return "DDPG" if mode == "thesis" else "TD3"
 
 
 def steps_per_second(make: Callable[[str], Any], env_id: str, steps: int) -> float:
     model = make(env_id)
-    model.learn(200)  # warm up: allocations, first episodes
+    model.learn(300)  # warm up: allocations, first episodes, the replay mode's random steps
     start = time.perf_counter()
     model.learn(steps, reset_num_timesteps=False)
     return steps / (time.perf_counter() - start)
 
 
+def peak_rss(name: str, mode: str, env_id: str, steps: int) -> float:
+    """Peak resident memory (MiB) of a fresh process that builds the method and learns ``steps``."""
+    code = (
+        "import resource, torch; torch.set_num_threads(1)\n"
+        "from benchmarks.speed import make_method\n"
+        f"make_method({name!r}, {mode!r})({env_id!r}).learn({steps})\n"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
+    )
+    output = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    return int(output.split()[-1]) / 1024  # ru_maxrss is in KiB on Linux
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--env", default="ThesisCartPole-v0")
+    parser.add_argument("--mode", default="thesis", choices=sorted(NETS))
     parser.add_argument("--steps", type=int, default=5000, help="timed steps per method and round")
     parser.add_argument("--rounds", type=int, default=5)
-    parser.add_argument("--methods", nargs="+", help="a subset of the thesis methods (DDPG always runs)")
+    parser.add_argument("--methods", nargs="+", help="a subset of the thesis's variants (the baseline always runs)")
+    parser.add_argument("--rss", type=int, metavar="STEPS", help="instead: peak memory of a run of STEPS steps")
+    parser.add_argument("--profile", metavar="METHOD", help="instead: profile one method (or the baseline)")
     args = parser.parse_args()
     th.set_num_threads(1)
 
-    available = thesis_methods()
-    unknown = sorted(set(args.methods or ()) - set(available))
+    unknown = sorted(set(args.methods or ()) - set(VARIANTS))
     if unknown:
-        parser.error(f"--methods: unknown {unknown}; expected some of {sorted(available)}")
-    methods = {"DDPG": ddpg, **{name: make for name, make in available.items() if name in (args.methods or available)}}
-    speeds: dict[str, list[float]] = {name: [] for name in methods}
+        parser.error(f"--methods: unknown {unknown}; expected some of {sorted(VARIANTS)}")
+    names = [baseline(args.mode), *(name for name in VARIANTS if name in (args.methods or VARIANTS))]
+
+    if args.profile is not None:
+        if args.profile not in names:
+            parser.error(f"--profile: unknown {args.profile!r}; expected one of {names}")
+        model = make_method(args.profile, args.mode)(args.env)
+        model.learn(300)
+        profile = cProfile.Profile()
+        profile.runcall(model.learn, args.steps, reset_num_timesteps=False)
+        pstats.Stats(profile).sort_stats("tottime").print_stats(25)
+        return
+
+    if args.rss is not None:
+        print(f"| method | peak RSS of a {args.rss:,}-step run, {args.mode} mode (MiB) |\n|---|---|")
+        for name in names:
+            print(f"| {name} | {peak_rss(name, args.mode, args.env, args.rss):.0f} |", flush=True)
+        print(f"(this process, imports only: {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB)")
+        return
+
+    speeds: dict[str, list[float]] = {name: [] for name in names}
     for round_index in range(args.rounds):
-        for name, make in methods.items():
-            speeds[name].append(steps_per_second(make, args.env, args.steps))
+        for name in names:
+            speeds[name].append(steps_per_second(make_method(name, args.mode), args.env, args.steps))
         line = ", ".join(f"{name} {values[-1]:.0f}" for name, values in speeds.items())
         print(f"round {round_index + 1}: steps/s {line}", flush=True)
 
-    print(f"\n{args.env}, thesis mode, net {NET_ARCH}, {args.steps} steps x {args.rounds} rounds")
-    print("| method | steps/s (median) | ratio to DDPG (median of per-round ratios) |")
+    base = speeds[baseline(args.mode)]
+    print(f"\n{args.env}, {args.mode} mode, net {NETS[args.mode]}, {args.steps} steps x {args.rounds} rounds")
+    print(f"| method | steps/s (median) | ratio to {baseline(args.mode)} (median of per-round ratios) |")
     print("|---|---|---|")
     for name, values in speeds.items():
-        ratios = [value / base for value, base in zip(values, speeds["DDPG"], strict=True)]
+        ratios = [value / reference for value, reference in zip(values, base, strict=True)]
         print(f"| {name} | {statistics.median(values):.0f} | {statistics.median(ratios):.2f} |")
 
 

@@ -97,3 +97,38 @@ def test_both_paths_of_a_thesis_mode_update_learn_the_same_numbers():
             trained.append(list(model.learn(300).policy.parameters()))
         for a, b in zip(*trained, strict=True):
             assert th.equal(a, b), (algorithm.__name__, kwargs)
+
+
+@pytest.mark.parametrize("relative", [False, True])
+@pytest.mark.parametrize("smoothing", [0.0, 0.3])
+@pytest.mark.parametrize("batch, wires, action_dim", [(1, 9, 1), (2, 4, 2), (3, 1, 3)])
+def test_wire_interpolation_backward_equals_autograds(relative, smoothing, batch, wires, action_dim):
+    from sb3_contcontrol.wire_fitting.policies import wire_interpolation, wire_interpolation_backward
+
+    th.manual_seed(batch * wires)
+    wire_actions = th.tanh(th.randn(batch, wires, action_dim)).requires_grad_(True)
+    wire_values = th.randn(batch, wires).requires_grad_(True)
+    actions, grad = th.rand(batch, action_dim) * 2 - 1, th.randn(batch, 1)
+    q_value = wire_interpolation(wire_actions, wire_values, actions, smoothing, 1e-6, relative)
+    expected = th.autograd.grad(q_value, (wire_actions, wire_values), grad_outputs=grad)
+    with th.no_grad():
+        got = wire_interpolation_backward(wire_actions, wire_values, actions, smoothing, 1e-6, relative, grad)
+    for a, b in zip(got, expected, strict=True):
+        assert th.equal(a, b)
+
+
+@pytest.mark.parametrize("share_network", [True, False])
+def test_wire_fittings_closed_form_and_autograd_updates_learn_the_same_numbers(share_network):
+    from sb3_contcontrol import WireFitting
+
+    trained = []
+    for closed in (True, False):
+        policy_kwargs = {"net_arch": [16], "share_network": share_network, "relative_smoothing": True}
+        settings = {**WireFitting.presets["thesis"], "learning_rate": 1e-3, "policy_kwargs": policy_kwargs}
+        model = WireFitting("MlpPolicy", "ThesisTracking-v0", seed=2, **settings)
+        assert model._wire_forms is not None
+        if not closed:
+            model._wire_forms = None
+        trained.append(list(model.learn(300).policy.parameters()))
+    for a, b in zip(*trained, strict=True):
+        assert th.equal(a, b)

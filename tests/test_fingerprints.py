@@ -69,6 +69,11 @@ EXTRAS: dict[str, tuple[str, dict[str, Any], bool]] = {
     ),
     "cai/relu-two-layers": ("cai", {"policy_kwargs": {"net_arch": [32, 32], "activation_fn": th.nn.ReLU}}, False),
     "wf/target-advantage": ("wf", {"online_target_tau": 0.01, "advantage_scaling": 0.5}, False),
+    "wf/separate-networks-relative-smoothing": (
+        "wf",
+        {"policy_kwargs": {"net_arch": [64], "share_network": False, "relative_smoothing": True, "smoothing": 0.1}},
+        False,
+    ),
     "ia/gradient-rule": ("ia", {"actor_rule": "gradient", "reward_scale": 10.0}, False),
 }
 

@@ -9,6 +9,7 @@ from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, Flatten
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
 
+from sb3_contcontrol.common.closed_form import ClosedFormMLP, closed_form
 from sb3_contcontrol.common.policies import DEFAULT_NET_ARCH, MLP, ThesisPolicy
 
 
@@ -47,6 +48,51 @@ def wire_interpolation(
     inverse_distances = 1.0 / (distances + interpolation_eps)
     weighted_sum = (wire_values * inverse_distances).sum(dim=1, keepdim=True)
     return weighted_sum / inverse_distances.sum(dim=1, keepdim=True)
+
+
+def wire_interpolation_backward(
+    wire_actions: th.Tensor,
+    wire_values: th.Tensor,
+    actions: th.Tensor,
+    smoothing: float,
+    interpolation_eps: float,
+    relative_smoothing: bool,
+    grad: th.Tensor,
+) -> tuple[th.Tensor, th.Tensor]:
+    """The gradients of Σ grad ⊙ :func:`wire_interpolation` with respect to the wires' actions and
+    values, in closed form (thesis 3.4.1), computed step by step with the kernels of autograd's
+    backward functions, so that they equal autograd's bit for bit. With w_i = 1 / (d_i + ε),
+    W = Σ_i w_i and Q = Σ_i w_i q_i / W (q_max held constant):
+
+        ∂Q/∂q_j = w_j / W + c w_j² (q_j - Q) / W
+        ∂Q/∂a_j = 2 w_j² (q_j - Q) (a - a_j) / W
+
+    (with ``relative_smoothing``, c is divided by the spread). Returns (∂/∂a_i, ∂/∂q_i).
+    """
+    q_max = wire_values.max(dim=1, keepdim=True).values
+    value_gaps = q_max - wire_values
+    if relative_smoothing:
+        scale = (q_max - wire_values.min(dim=1, keepdim=True).values) + interpolation_eps
+        value_gaps = value_gaps / scale
+    difference = actions.unsqueeze(1) - wire_actions
+    distances = (difference**2).sum(dim=2) + smoothing * value_gaps
+    reciprocal = (distances + interpolation_eps).reciprocal()
+    inverse_distances = reciprocal * 1.0  # the forward's 1.0 / (d + ε)
+    weighted_sum = (wire_values * inverse_distances).sum(dim=1, keepdim=True)
+    total_weight = inverse_distances.sum(dim=1, keepdim=True)
+    # Q = weighted_sum / total_weight (DivBackward), both sums (SumBackward: expand)
+    grad_weighted = (grad / total_weight).expand_as(wire_values)
+    grad_total = (-grad * ((weighted_sum / total_weight) / total_weight)).expand_as(wire_values)
+    grad_inverse = grad_weighted * wire_values + grad_total
+    # 1 / (d + ε): ReciprocalBackward -g w², after the product with 1.0
+    grad_distances = -(grad_inverse * 1.0) * (reciprocal * reciprocal)
+    grad_gaps = grad_distances * smoothing
+    if relative_smoothing:
+        grad_gaps = grad_gaps / scale
+    grad_values = grad_weighted * inverse_distances + (-grad_gaps)
+    # ‖a - a_i‖²: PowBackward g · 2 (a - a_i), then the subtraction's -1
+    grad_actions = -(grad_distances.unsqueeze(2).expand_as(difference) * (2.0 * difference.pow(1.0)))
+    return grad_actions, grad_values
 
 
 class WireNetwork(BaseModel):
@@ -107,6 +153,35 @@ class WireNetwork(BaseModel):
         else:
             raw_actions, values = self.action_net(features), self.value_net(features)
         return th.tanh(raw_actions).view(-1, self.n_wires, self.action_dim), values
+
+    def closed_forms(self) -> list[ClosedFormMLP] | None:
+        """The closed forms of the network(s) (``common/closed_form.py``), None when there are none."""
+        nets = [self.wire_net] if self.share_network else [self.action_net, self.value_net]
+        forms = [closed_form(self, net) for net in nets]
+        return None if any(form is None for form in forms) else forms  # type: ignore[return-value]
+
+    def closed_form_wires(self, forms: list[ClosedFormMLP], obs: th.Tensor) -> tuple[th.Tensor, th.Tensor, Any]:
+        """:meth:`forward` through the closed forms: wire actions, wire values and the backward's cache."""
+        outputs = [form.forward(obs) for form in forms]
+        if self.share_network:
+            ((output, _),) = outputs
+            raw_actions, values = output[:, : -self.n_wires], output[:, -self.n_wires :]
+        else:
+            raw_actions, values = outputs[0][0], outputs[1][0]
+        squashed = th.tanh(raw_actions)
+        return squashed.view(-1, self.n_wires, self.action_dim), values, (outputs, squashed)
+
+    def closed_form_backward(
+        self, forms: list[ClosedFormMLP], cache: Any, grad_actions: th.Tensor, grad_values: th.Tensor
+    ) -> list[th.Tensor]:
+        """The parameters' gradients from those of the wire actions and values (the rows of ``forward``)."""
+        outputs, squashed = cache
+        grad_raw = th.ops.aten.tanh_backward(grad_actions.reshape(squashed.shape), squashed)
+        if self.share_network:
+            (form,), ((_, form_cache),) = forms, outputs
+            return form.backward(form_cache, th.cat((grad_raw, grad_values), dim=1))[0]
+        action_grads = forms[0].backward(outputs[0][1], grad_raw)[0]
+        return action_grads + forms[1].backward(outputs[1][1], grad_values)[0]
 
     def interpolate(self, wire_actions: th.Tensor, wire_values: th.Tensor, actions: th.Tensor) -> th.Tensor:
         """Q(s, a) from the wires of s, with this network's c and ε (see :func:`wire_interpolation`)."""

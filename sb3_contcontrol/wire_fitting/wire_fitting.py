@@ -11,7 +11,7 @@ from torch.nn import functional as F
 
 from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
 from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
-from sb3_contcontrol.wire_fitting.policies import MlpPolicy, WireFittingPolicy, WireNetwork
+from sb3_contcontrol.wire_fitting.policies import MlpPolicy, WireFittingPolicy, WireNetwork, wire_interpolation_backward
 
 
 class WireFitting(ThesisOffPolicyAlgorithm):
@@ -97,9 +97,10 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         self.q_net_target = self.policy.q_net_target
         self._q_params = list(self.q_net.parameters())
         self._actor_form = None  # no actor: the greedy action is the best wire's
+        self._wire_forms = self.q_net.closed_forms()
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "q_net", "q_net_target", "_q_params"]
+        return [*super()._excluded_save_params(), "q_net", "q_net_target", "_q_params", "_wire_forms"]
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         return ["policy", "q_net.optimizer"], []
@@ -151,25 +152,68 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         self._record_wires(wire_values, self.logger.record)
 
     def _train_online(self) -> None:
-        """Thesis mode: one update from this step's transition(s), plain SGD."""
+        """Thesis mode: one update from this step's transition(s), plain SGD.
+
+        The gradient is the closed form of the interpolation and the network (equal to autograd's bit
+        for bit, tests/test_closed_form.py), or autograd itself for networks that have none."""
         self._n_updates += 1
         obs_and_next, actions, rewards, bootstrap = self._take_online_transition()
         learning_rate = self.lr_schedule(self._current_progress_remaining)
         self.logger.record("train/learning_rate", learning_rate)
         n = actions.shape[0]
+        if self._wire_forms is None:
+            self._train_online_autograd(obs_and_next, actions, rewards, bootstrap, learning_rate)
+            return
+        q_net = self.q_net
+        wire_actions, wire_values, cache = q_net.closed_form_wires(self._wire_forms, obs_and_next)
+        q_value = q_net.interpolate(wire_actions[:n], wire_values[:n], actions)
+        next_values = wire_values[n:]
+        if self.q_net_target is not None:
+            with th.no_grad():
+                next_values = self.q_net_target(obs_and_next[n:])[1]
+        # δ = r + γ (1 - done) max_i q_i(s') - Q(s, a)  (or advantage learning's target, see _target)
+        td_error = self._target(rewards, bootstrap, wire_values[:n], next_values) - q_value
+        # θ ← θ + α δ ∂Q(s, a)/∂θ (eq. 3.1), through the interpolation to all wires (s' rows: no gradient)
+        grad_actions, grad_values = th.zeros_like(wire_actions), th.zeros_like(wire_values)
+        grad_actions[:n], grad_values[:n] = wire_interpolation_backward(
+            wire_actions[:n], wire_values[:n], actions, q_net.smoothing, q_net.interpolation_eps,
+            q_net.relative_smoothing, td_error,
+        )  # fmt: skip
+        directions = q_net.closed_form_backward(self._wire_forms, cache, grad_actions, grad_values)
+        self._sgd_step(self._q_params, directions, learning_rate)
+        if self.q_net_target is not None:
+            polyak_update(self._q_params, self.q_net_target.parameters(), self.online_target_tau)
+        self.logger.record_mean("train/td_error", float(td_error.mean()))
+        self._record_wires(wire_values[:n], self.logger.record_mean)
 
+    def _train_online_autograd(
+        self,
+        obs_and_next: th.Tensor,
+        actions: th.Tensor,
+        rewards: th.Tensor,
+        bootstrap: th.Tensor,
+        learning_rate: float,
+    ) -> None:
+        """:meth:`_train_online` through autograd, for a network without a closed form."""
+        n = actions.shape[0]
         wire_actions, wire_values = self.q_net(obs_and_next)
         q_value = self.q_net.interpolate(wire_actions[:n], wire_values[:n], actions)
         next_values = wire_values[n:].detach()
         if self.q_net_target is not None:
             with th.no_grad():
                 next_values = self.q_net_target(obs_and_next[n:])[1]
-        # δ = r + γ (1 - done) max_i q_i(s') - Q(s, a)  (or advantage learning's target, see _target)
         td_error = self._target(rewards, bootstrap, wire_values[:n].detach(), next_values) - q_value.detach()
-        # θ ← θ + α δ ∂Q(s, a)/∂θ (eq. 3.1), through the interpolation to all wires
         directions = th.autograd.grad(q_value, self._q_params, grad_outputs=td_error)
         self._sgd_step(self._q_params, directions, learning_rate)
         if self.q_net_target is not None:
             polyak_update(self._q_params, self.q_net_target.parameters(), self.online_target_tau)
         self.logger.record_mean("train/td_error", float(td_error.mean()))
         self._record_wires(wire_values[:n], self.logger.record_mean)
+
+    def _exploration_center_action(self, observation: th.Tensor) -> th.Tensor:
+        """The greedy action, the best wire's, through the closed form when there is one (the same numbers)."""
+        if self._wire_forms is None:
+            return super()._exploration_center_action(observation)
+        wire_actions, wire_values, _ = self.q_net.closed_form_wires(self._wire_forms, observation)
+        best = wire_values.argmax(dim=1)
+        return wire_actions[th.arange(wire_actions.shape[0], device=wire_actions.device), best]
