@@ -142,6 +142,7 @@ class ADHDP(ThesisOffPolicyAlgorithm):
         self.logger.record("train/td_error", np.mean(td_errors))
         self.logger.record("train/actor_update_fraction", np.mean(actor_updates))
 
+    @th.no_grad()
     def _train_online(self) -> None:
         """Thesis mode: one update from this step's transition(s), plain SGD.
 
@@ -171,8 +172,7 @@ class ADHDP(ThesisOffPolicyAlgorithm):
         """A(s), unclipped and detached."""
         if self._actor_form.mlp is not None:
             return self.actor.from_net_output(self._actor_form.mlp.forward(observations)[0])
-        with th.no_grad():
-            return self.actor(observations)
+        return self.actor(observations)
 
     def _dq_da(self, observations: th.Tensor, actions: th.Tensor) -> th.Tensor:
         """∂Q(s, a)/∂a at the given actions, for each sample (the gradient of Σ Q over the batch)."""
@@ -186,7 +186,8 @@ class ADHDP(ThesisOffPolicyAlgorithm):
     def _actor_directions(self, observations: th.Tensor) -> tuple[th.Tensor, ...]:
         """Thesis mode's actor step direction (eq. 3.5), ∂Q(s, A(s))/∂A(s) · ∂A(s)/∂θ_A, summed over the envs."""
         if self._actor_form.mlp is None or self._critic_form.mlp is None:
-            return th.autograd.grad(self._policy_q(observations).sum(), self._actor_params)
+            with th.enable_grad():
+                return th.autograd.grad(self._policy_q(observations).sum(), self._actor_params)
         policy_actions, actor_cache = self._actor_form.forward(observations)
         if self.actor_gradient == "raw":
             dq_da = self._dq_da(observations, policy_actions)

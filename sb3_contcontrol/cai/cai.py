@@ -86,7 +86,8 @@ class CAI(ThesisOffPolicyAlgorithm):
         if not self.variance:
             return (td_error > 0).astype(np.float32)
         # CACLA+Var: var ← (1 - β_v) var + β_v δ² (the batch's mean δ²), then ⌈δ / √var⌉ where δ > 0.
-        mean_square = float(np.mean(np.square(td_error)))
+        # (one env: δ·δ itself, the same float32 product np.mean(np.square(δ)) gives, at a fraction of its cost)
+        mean_square = float(td_error[0] * td_error[0]) if td_error.size == 1 else float(np.mean(np.square(td_error)))
         self.td_error_variance = (1 - self.variance_rate) * self.td_error_variance + self.variance_rate * mean_square
         counts = np.ceil(td_error / math.sqrt(self.td_error_variance))
         return np.where(td_error > 0, counts, 0.0).astype(np.float32)
@@ -136,6 +137,7 @@ class CAI(ThesisOffPolicyAlgorithm):
             self.logger.record("train/actor_loss", np.mean(actor_losses))
         self._record_td_statistics(float(np.mean(td_errors)), float(np.mean(updated_fractions)))
 
+    @th.no_grad()
     def _train_online(self) -> None:
         """Thesis mode: one update from this step's transition(s), plain SGD.
 
@@ -166,7 +168,9 @@ class CAI(ThesisOffPolicyAlgorithm):
             if n > 1:
                 actor_direction = actor_direction * th.as_tensor(counts > repeat, device=self.device).view(-1, 1)
             self._sgd_step(self._actor_params, self._actor_form.backward(actor_cache, actor_direction)[0], actor_lr)
-        self._record_td_statistics(float(td_values.mean()), float(np.mean(counts > 0)) if update_actor else 0.0, True)
+        mean_td_error = float(td_values[0]) if n == 1 else float(td_values.mean())
+        updated_fraction = np.count_nonzero(counts) / n if update_actor else 0.0
+        self._record_td_statistics(mean_td_error, updated_fraction, True)
 
     def _record_td_statistics(self, td_error: float, updated_fraction: float, mean: bool = False) -> None:
         """Log δ's mean, the fraction of samples that moved the actor and, with variance, var."""

@@ -28,6 +28,9 @@ _aten = th.ops.aten
 class ClosedFormMLP:
     """Forward and backward of an MLP (``nn.Linear`` layers with ``nn.Tanh`` or ``nn.ReLU`` between).
 
+    Call it under ``torch.no_grad()`` (the thesis-mode updates run under one): with grad mode on,
+    the parameters' operations would also be recorded for autograd, for nothing.
+
     :param mlp: the network; its parameters are used in place (updates to them are seen here)
     """
 
@@ -49,15 +52,14 @@ class ClosedFormMLP:
         """The output and what the backward pass needs: each layer's input (the last is the output)."""
         x = x.float()  # what SB3's preprocess_obs does to a Box observation
         cache = [x]
-        with th.no_grad():
-            for kind, params in self.layers:
-                if kind == "linear":
-                    x = F.linear(x, *params)
-                elif kind == "tanh":
-                    x = th.tanh(x)
-                else:
-                    x = th.relu(x)
-                cache.append(x)
+        for kind, params in self.layers:
+            if kind == "linear":
+                x = F.linear(x, *params)
+            elif kind == "tanh":
+                x = th.tanh(x)
+            else:
+                x = th.relu(x)
+            cache.append(x)
         return x, cache
 
     def backward(
@@ -68,21 +70,19 @@ class ClosedFormMLP:
         backward function: addmm's (``grad.t().mm(x)`` for W, ``grad.sum(0)`` for b, ``grad.mm(W)``
         for x), TanhBackward's ``tanh_backward(grad, h)`` and ReluBackward's ``threshold_backward(grad, h, 0)``."""
         grads: list[th.Tensor] = []
-        last = len(self.layers) - 1
-        with th.no_grad():
-            for index in range(last, -1, -1):
-                kind, layer_params = self.layers[index]
-                if kind == "linear":
-                    weight, _ = layer_params
-                    if params:
-                        grads.append(grad.sum(0))
-                        grads.append(grad.t().mm(cache[index]))
-                    if index > 0 or input_grad:
-                        grad = grad.mm(weight)
-                elif kind == "tanh":
-                    grad = _aten.tanh_backward(grad, cache[index + 1])
-                else:
-                    grad = _aten.threshold_backward(grad, cache[index + 1], 0)
+        for index in range(len(self.layers) - 1, -1, -1):
+            kind, layer_params = self.layers[index]
+            if kind == "linear":
+                weight, _ = layer_params
+                if params:
+                    grads.append(grad.sum(0))
+                    grads.append(grad.t().mm(cache[index]))
+                if index > 0 or input_grad:
+                    grad = grad.mm(weight)
+            elif kind == "tanh":
+                grad = _aten.tanh_backward(grad, cache[index + 1])
+            else:
+                grad = _aten.threshold_backward(grad, cache[index + 1], 0)
         grads.reverse()  # [W1, b1, W2, b2, ...] as parameters() gives them (b was appended first)
         return grads, grad if input_grad else None
 
@@ -134,11 +134,12 @@ class NetworkForm:
             x = obs if actions is None else th.cat((obs.float(), actions), dim=1)
             output, cache = self.mlp.forward(x)
             return output, cache
-        if actions is None:
-            output = self.model(obs)
-        else:
-            actions = actions.detach().requires_grad_(True)
-            output = self.model(obs, actions)
+        with th.enable_grad():  # the thesis-mode updates run under no_grad
+            if actions is None:
+                output = self.model(obs)
+            else:
+                actions = actions.detach().requires_grad_(True)
+                output = self.model(obs, actions)
         return output.detach(), (output, actions)
 
     def backward(

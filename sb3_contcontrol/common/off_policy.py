@@ -326,7 +326,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         the actor's unclipped A(s). Through the actor's closed form when it has one (the same numbers)."""
         form = self._actor_form
         if form is not None and form.mlp is not None:
-            action = self.actor.from_net_output(form.mlp.forward(observation)[0])  # A(s), possibly outside [-1, 1]
+            with th.no_grad():
+                action = self.actor.from_net_output(form.mlp.forward(observation)[0])  # A(s), maybe outside [-1, 1]
             return action if self.exploration_center == "raw" else action.clamp(-1.0, 1.0)
         with th.no_grad():
             if self.exploration_center == "raw" and getattr(self.policy, "actor", None) is not None:
@@ -394,7 +395,10 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
     @staticmethod
     def _sgd_step(params: list[th.Tensor], directions: tuple[th.Tensor, ...], step_size: float) -> None:
         """θ ← θ + step_size · direction, for every parameter at once (plain SGD, thesis mode)."""
-        with th.no_grad():
+        if th.is_grad_enabled():
+            with th.no_grad():
+                th._foreach_add_(params, directions, alpha=step_size)
+        else:  # inside a thesis-mode update, which runs under no_grad
             th._foreach_add_(params, directions, alpha=step_size)
 
     def _current_learning_rates(self) -> tuple[float, float]:

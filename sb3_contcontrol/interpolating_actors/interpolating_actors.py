@@ -2,6 +2,7 @@
 
 from typing import Any, ClassVar
 
+import numpy as np
 import torch as th
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
@@ -77,13 +78,14 @@ class InterpolatingActors(ADHDP):
         return targets / targets.sum(dim=2, keepdim=True)
 
     def _record_weights(self, f_y: th.Tensor) -> None:
-        """Log the entropy of the interpolation weights o and Σ_j f(y_j), averaged over the action dimensions."""
-        with th.no_grad():
-            sums = f_y.sum(dim=2, keepdim=True)
-            weights = f_y / sums
-            entropy = -(weights * th.log(weights.clamp_min(1e-12))).sum(dim=2)
-            self.logger.record_mean("train/weight_entropy", float(entropy.mean()))
-            self.logger.record_mean("train/sum_f_y", float(sums.mean()))
+        """Log the entropy of the interpolation weights o and Σ_j f(y_j), averaged over the action dimensions
+        (in NumPy: for a handful of numbers a step it costs a fraction of the torch operations)."""
+        f = f_y.detach().cpu().numpy()
+        sums = f.sum(axis=2, keepdims=True)
+        weights = f / sums
+        entropy = -(weights * np.log(np.maximum(weights, 1e-12))).sum(axis=2)
+        self.logger.record_mean("train/weight_entropy", float(entropy.sum()) / entropy.size)
+        self.logger.record_mean("train/sum_f_y", float(sums.sum()) / sums.size)
 
     def _actor_loss(self, observations: th.Tensor) -> th.Tensor:
         """Replay mode's actor loss: eq. 3.7 as ½ Σ_j (f(y_j) - target_scaled_j)², or eq. 3.6 as -Q(s, A(s))."""
@@ -98,6 +100,10 @@ class InterpolatingActors(ADHDP):
         """Thesis mode's actor step direction, summed over the envs."""
         if self._actor_form.mlp is not None and self._critic_form.mlp is not None:
             return self._closed_form_actor_directions(observations)
+        with th.enable_grad():  # the thesis-mode update runs under no_grad
+            return self._autograd_actor_directions(observations)
+
+    def _autograd_actor_directions(self, observations: th.Tensor) -> tuple[th.Tensor, ...]:
         f_y = self.actor.f(self.actor.outputs(observations))
         self._record_weights(f_y)
         if self.actor_rule == "gradient":

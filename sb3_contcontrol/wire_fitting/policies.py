@@ -1,5 +1,6 @@
 """Policies of Wire Fitting: a network from s to n wires (actions and values) and their interpolation."""
 
+from collections.abc import Callable
 from typing import Any
 
 import torch as th
@@ -60,39 +61,62 @@ def wire_interpolation_backward(
     grad: th.Tensor,
 ) -> tuple[th.Tensor, th.Tensor]:
     """The gradients of Σ grad ⊙ :func:`wire_interpolation` with respect to the wires' actions and
-    values, in closed form (thesis 3.4.1), computed step by step with the kernels of autograd's
-    backward functions, so that they equal autograd's bit for bit. With w_i = 1 / (d_i + ε),
-    W = Σ_i w_i and Q = Σ_i w_i q_i / W (q_max held constant):
+    values, in closed form (thesis 3.4.1). With w_i = 1 / (d_i + ε), W = Σ_i w_i and
+    Q = Σ_i w_i q_i / W (q_max held constant):
 
         ∂Q/∂q_j = w_j / W + c w_j² (q_j - Q) / W
         ∂Q/∂a_j = 2 w_j² (q_j - Q) (a - a_j) / W
 
     (with ``relative_smoothing``, c is divided by the spread). Returns (∂/∂a_i, ∂/∂q_i).
+    See :func:`wire_interpolation_and_backward`, which also returns Q.
     """
+    _, backward = wire_interpolation_and_backward(
+        wire_actions, wire_values, actions, smoothing, interpolation_eps, relative_smoothing
+    )
+    return backward(grad)
+
+
+def wire_interpolation_and_backward(
+    wire_actions: th.Tensor,
+    wire_values: th.Tensor,
+    actions: th.Tensor,
+    smoothing: float,
+    interpolation_eps: float,
+    relative_smoothing: bool,
+) -> tuple[th.Tensor, Callable[[th.Tensor], tuple[th.Tensor, th.Tensor]]]:
+    """Q(s, a) as :func:`wire_interpolation` computes it, and the function from a gradient of Q to
+    those of the wires' actions and values (:func:`wire_interpolation_backward`). Each step uses
+    the kernel of autograd's backward function, so both equal autograd's bit for bit."""
     q_max = wire_values.max(dim=1, keepdim=True).values
     value_gaps = q_max - wire_values
+    scale = None
     if relative_smoothing:
         scale = (q_max - wire_values.min(dim=1, keepdim=True).values) + interpolation_eps
         value_gaps = value_gaps / scale
     difference = actions.unsqueeze(1) - wire_actions
     distances = (difference**2).sum(dim=2) + smoothing * value_gaps
     reciprocal = (distances + interpolation_eps).reciprocal()
-    inverse_distances = reciprocal * 1.0  # the forward's 1.0 / (d + ε)
+    inverse_distances = reciprocal * 1.0  # 1.0 / (d + ε), as Python's 1.0 / tensor computes it
     weighted_sum = (wire_values * inverse_distances).sum(dim=1, keepdim=True)
     total_weight = inverse_distances.sum(dim=1, keepdim=True)
-    # Q = weighted_sum / total_weight (DivBackward), both sums (SumBackward: expand)
-    grad_weighted = (grad / total_weight).expand_as(wire_values)
-    grad_total = (-grad * ((weighted_sum / total_weight) / total_weight)).expand_as(wire_values)
-    grad_inverse = grad_weighted * wire_values + grad_total
-    # 1 / (d + ε): ReciprocalBackward -g w², after the product with 1.0
-    grad_distances = -(grad_inverse * 1.0) * (reciprocal * reciprocal)
-    grad_gaps = grad_distances * smoothing
-    if relative_smoothing:
-        grad_gaps = grad_gaps / scale
-    grad_values = grad_weighted * inverse_distances + (-grad_gaps)
-    # ‖a - a_i‖²: PowBackward g · 2 (a - a_i), then the subtraction's -1
-    grad_actions = -(grad_distances.unsqueeze(2).expand_as(difference) * (2.0 * difference.pow(1.0)))
-    return grad_actions, grad_values
+    q_value = weighted_sum / total_weight
+
+    def backward(grad: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
+        # Q = weighted_sum / total_weight (DivBackward), both sums (SumBackward: expand)
+        grad_weighted = (grad / total_weight).expand_as(wire_values)
+        grad_total = (-grad * ((weighted_sum / total_weight) / total_weight)).expand_as(wire_values)
+        grad_inverse = grad_weighted * wire_values + grad_total
+        # 1 / (d + ε): ReciprocalBackward -g w², after the product with 1.0
+        grad_distances = -(grad_inverse * 1.0) * (reciprocal * reciprocal)
+        grad_gaps = grad_distances * smoothing
+        if scale is not None:
+            grad_gaps = grad_gaps / scale
+        grad_values = grad_weighted * inverse_distances + (-grad_gaps)
+        # ‖a - a_i‖²: PowBackward g · 2 (a - a_i), then the subtraction's -1
+        grad_actions = -(grad_distances.unsqueeze(2).expand_as(difference) * (2.0 * difference.pow(1.0)))
+        return grad_actions, grad_values
+
+    return q_value, backward
 
 
 class WireNetwork(BaseModel):

@@ -11,7 +11,12 @@ from torch.nn import functional as F
 
 from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
 from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
-from sb3_contcontrol.wire_fitting.policies import MlpPolicy, WireFittingPolicy, WireNetwork, wire_interpolation_backward
+from sb3_contcontrol.wire_fitting.policies import (
+    MlpPolicy,
+    WireFittingPolicy,
+    WireNetwork,
+    wire_interpolation_and_backward,
+)
 
 
 class WireFitting(ThesisOffPolicyAlgorithm):
@@ -111,12 +116,12 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         self.logger.record("train/learning_rate", learning_rate)
 
     def _record_wires(self, wire_values: th.Tensor, record: Any) -> None:
-        """Log the greedy wire's index and the spread max_i q_i - min_i q_i of the wire values."""
-        with th.no_grad():
-            record("train/greedy_wire", float(wire_values.argmax(dim=1).float().mean()))
-            record(
-                "train/wire_value_spread", float((wire_values.max(dim=1).values - wire_values.min(dim=1).values).mean())
-            )
+        """Log the greedy wire's index and the spread max_i q_i - min_i q_i of the wire values (in NumPy:
+        for a handful of numbers a step it costs a fraction of the torch operations)."""
+        values = wire_values.detach().cpu().numpy()
+        n = values.shape[0]
+        record("train/greedy_wire", float(values.argmax(axis=1).sum()) / n)
+        record("train/wire_value_spread", float((values.max(axis=1) - values.min(axis=1)).sum()) / n)
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> None:
         if self.online:
@@ -151,6 +156,7 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         self.logger.record("train/td_error", np.mean(td_errors))
         self._record_wires(wire_values, self.logger.record)
 
+    @th.no_grad()
     def _train_online(self) -> None:
         """Thesis mode: one update from this step's transition(s), plain SGD.
 
@@ -162,23 +168,23 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         self.logger.record("train/learning_rate", learning_rate)
         n = actions.shape[0]
         if self._wire_forms is None:
-            self._train_online_autograd(obs_and_next, actions, rewards, bootstrap, learning_rate)
+            with th.enable_grad():
+                self._train_online_autograd(obs_and_next, actions, rewards, bootstrap, learning_rate)
             return
         q_net = self.q_net
         wire_actions, wire_values, cache = q_net.closed_form_wires(self._wire_forms, obs_and_next)
-        q_value = q_net.interpolate(wire_actions[:n], wire_values[:n], actions)
+        q_value, interpolation_backward = wire_interpolation_and_backward(
+            wire_actions[:n], wire_values[:n], actions, q_net.smoothing, q_net.interpolation_eps,
+            q_net.relative_smoothing,
+        )  # fmt: skip
         next_values = wire_values[n:]
         if self.q_net_target is not None:
-            with th.no_grad():
-                next_values = self.q_net_target(obs_and_next[n:])[1]
+            next_values = self.q_net_target(obs_and_next[n:])[1]
         # δ = r + γ (1 - done) max_i q_i(s') - Q(s, a)  (or advantage learning's target, see _target)
         td_error = self._target(rewards, bootstrap, wire_values[:n], next_values) - q_value
         # θ ← θ + α δ ∂Q(s, a)/∂θ (eq. 3.1), through the interpolation to all wires (s' rows: no gradient)
         grad_actions, grad_values = th.zeros_like(wire_actions), th.zeros_like(wire_values)
-        grad_actions[:n], grad_values[:n] = wire_interpolation_backward(
-            wire_actions[:n], wire_values[:n], actions, q_net.smoothing, q_net.interpolation_eps,
-            q_net.relative_smoothing, td_error,
-        )  # fmt: skip
+        grad_actions[:n], grad_values[:n] = interpolation_backward(td_error)
         directions = q_net.closed_form_backward(self._wire_forms, cache, grad_actions, grad_values)
         self._sgd_step(self._q_params, directions, learning_rate)
         if self.q_net_target is not None:
@@ -214,6 +220,7 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         """The greedy action, the best wire's, through the closed form when there is one (the same numbers)."""
         if self._wire_forms is None:
             return super()._exploration_center_action(observation)
-        wire_actions, wire_values, _ = self.q_net.closed_form_wires(self._wire_forms, observation)
+        with th.no_grad():
+            wire_actions, wire_values, _ = self.q_net.closed_form_wires(self._wire_forms, observation)
         best = wire_values.argmax(dim=1)
         return wire_actions[th.arange(wire_actions.shape[0], device=wire_actions.device), best]
