@@ -70,3 +70,16 @@ def test_wire_fitting_metrics(tmp_path, mode):
     assert expected <= tags
     no_actor = {"train/actor_update_fraction", "train/actor_update_probability", "train/actor_learning_rate"}
     assert not no_actor & tags  # no separate actor
+
+
+def test_per_update_diagnostics_are_computed_only_when_the_logger_writes(tmp_path, monkeypatch):
+    from stable_baselines3.common.logger import configure
+
+    calls = []
+    monkeypatch.setattr(InterpolatingActors, "_record_weights", lambda self, f_y: calls.append(1))
+    quiet = InterpolatingActors("MlpPolicy", "ThesisTracking-v0", seed=0, **InterpolatingActors.presets["thesis"])
+    quiet.learn(50)  # verbose=0 and no TensorBoard: SB3's logger has no output
+    assert not quiet._log_diagnostics and calls == []
+    quiet.set_logger(configure(str(tmp_path), ["csv"]))
+    quiet.learn(50)
+    assert quiet._log_diagnostics and len(calls) == 50

@@ -165,8 +165,9 @@ class ADHDP(ThesisOffPolicyAlgorithm):
         if update_actor:
             # Actor (eq. 3.5): θ_A ← θ_A + β ∂Q(s, A(s))/∂A(s) · ∂A(s)/∂θ_A (Interpolating Actors: eq. 3.7)
             self._sgd_step(self._actor_params, self._actor_directions(obs), actor_lr)
-        self.logger.record_mean("train/td_error", float(td_error.mean()))
-        self.logger.record_mean("train/actor_update_fraction", float(update_actor))
+        if self._log_diagnostics:
+            self.logger.record_mean("train/td_error", float(td_error.mean()))
+            self.logger.record_mean("train/actor_update_fraction", float(update_actor))
 
     def _actor_action(self, observations: th.Tensor) -> th.Tensor:
         """A(s), unclipped and detached."""

@@ -168,9 +168,10 @@ class CAI(ThesisOffPolicyAlgorithm):
             if n > 1:
                 actor_direction = actor_direction * th.as_tensor(counts > repeat, device=self.device).view(-1, 1)
             self._sgd_step(self._actor_params, self._actor_form.backward(actor_cache, actor_direction)[0], actor_lr)
-        mean_td_error = float(td_values[0]) if n == 1 else float(td_values.mean())
-        updated_fraction = np.count_nonzero(counts) / n if update_actor else 0.0
-        self._record_td_statistics(mean_td_error, updated_fraction, True)
+        if self._log_diagnostics:
+            mean_td_error = float(td_values[0]) if n == 1 else float(td_values.mean())
+            updated_fraction = np.count_nonzero(counts) / n if update_actor else 0.0
+            self._record_td_statistics(mean_td_error, updated_fraction, True)
 
     def _record_td_statistics(self, td_error: float, updated_fraction: float, mean: bool = False) -> None:
         """Log δ's mean, the fraction of samples that moved the actor and, with variance, var."""

@@ -224,6 +224,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         self.actor_update_probability = actor_update_probability
         self.reward_scale = float(reward_scale)
         self._online_transition: tuple[np.ndarray, ...] | None = None
+        self._log_diagnostics = True  # set at each learn(): see _setup_learn
 
         if _init_setup_model:
             self._setup_model()
@@ -300,6 +301,14 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             reset_num_timesteps=reset_num_timesteps,
             progress_bar=progress_bar,
         )
+
+    def _setup_learn(self, *args: Any, **kwargs: Any) -> Any:
+        result = super()._setup_learn(*args, **kwargs)
+        # Thesis mode's per-update diagnostics (δ's mean, Interpolating Actors' weight entropy, the
+        # wires' spread, ...) cost a tensor-to-float conversion or more each step: they are computed
+        # when the logger writes somewhere (verbose >= 1, TensorBoard, or a logger set with set_logger).
+        self._log_diagnostics = bool(self.logger.output_formats)
+        return result
 
     # ---- acting -------------------------------------------------------------------------
 

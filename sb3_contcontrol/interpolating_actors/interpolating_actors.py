@@ -121,7 +121,8 @@ class InterpolatingActors(ADHDP):
         actor = self.actor
         y = y.view(-1, actor.action_dim, actor.interpolation_points)
         f_y = actor.f(y)
-        self._record_weights(f_y)
+        if self._log_diagnostics:
+            self._record_weights(f_y)
         # ∂Q(s, A(s))/∂f(y_j), through A = Σ_i f(y_i) v_i / Σ_j f(y_j)
         dq_df = interpolation_backward(f_y, actor.action_values, self._dq_da(observations, actor.interpolate(f_y)))
         if self.actor_rule == "gradient":

@@ -189,8 +189,9 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         self._sgd_step(self._q_params, directions, learning_rate)
         if self.q_net_target is not None:
             polyak_update(self._q_params, self.q_net_target.parameters(), self.online_target_tau)
-        self.logger.record_mean("train/td_error", float(td_error.mean()))
-        self._record_wires(wire_values[:n], self.logger.record_mean)
+        if self._log_diagnostics:
+            self.logger.record_mean("train/td_error", float(td_error.mean()))
+            self._record_wires(wire_values[:n], self.logger.record_mean)
 
     def _train_online_autograd(
         self,
