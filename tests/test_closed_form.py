@@ -132,3 +132,42 @@ def test_wire_fittings_closed_form_and_autograd_updates_learn_the_same_numbers(s
         trained.append(list(model.learn(300).policy.parameters()))
     for a, b in zip(*trained, strict=True):
         assert th.equal(a, b)
+
+
+def test_the_thesis_mode_loop_calls_back_and_learns_as_sb3s_one_step_rollouts():
+    """The thesis-mode collection loop against SB3's own collect_rollouts (one step, then train())."""
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+
+    from sb3_contcontrol import CAI
+
+    class Record(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.events = []
+
+        def _on_rollout_start(self):
+            self.events.append(("start", self.num_timesteps))
+
+        def _on_step(self):
+            self.events.append(("step", self.num_timesteps, tuple(self.locals["dones"]), self.model._n_updates))
+            return self.num_timesteps < 260  # stops the run, as a callback may
+
+        def _on_rollout_end(self):
+            self.events.append(("end", self.num_timesteps, self.model._episode_num, self.model._n_updates))
+
+    runs = []
+    for sb3_loop in (False, True):
+        env = make_vec_env("ThesisCartPole-v0", n_envs=2, seed=1, env_kwargs={"reward_mode": "survival"})
+        model = CAI("MlpPolicy", env, seed=1, **{**CAI.presets["thesis"], "learning_starts": 7})
+        if sb3_loop:
+            model.collect_rollouts = OffPolicyAlgorithm.collect_rollouts.__get__(model)
+        record = Record()
+        model.learn(200, callback=record, log_interval=1)
+        model.learn(200, callback=record, reset_num_timesteps=False)  # stopped by the callback at 260
+        runs.append((record.events, [p.detach().clone() for p in model.policy.parameters()], model.num_timesteps))
+    (events, params, steps), (sb3_events, sb3_params, sb3_steps) = runs
+    assert events == sb3_events and steps == sb3_steps == 260
+    for a, b in zip(params, sb3_params, strict=True):
+        assert th.equal(a, b)
