@@ -336,7 +336,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
                 scaled_action[explore] = np.random.uniform(-1.0, 1.0, (int(explore.sum()), scaled_action.shape[1]))
         if action_noise is not None:
             scaled_action = scaled_action + action_noise()
-        buffer_action = np.clip(scaled_action, -1.0, 1.0).astype(np.float32)
+        buffer_action = np.minimum(np.maximum(scaled_action, -1.0), 1.0).astype(np.float32)  # np.clip, without its overhead
         return self.policy.unscale_action(buffer_action), buffer_action
 
     def _exploration_center_action(self, observation: th.Tensor) -> th.Tensor:
