@@ -171,3 +171,24 @@ def test_the_thesis_mode_loop_calls_back_and_learns_as_sb3s_one_step_rollouts():
     assert events == sb3_events and steps == sb3_steps == 260
     for a, b in zip(params, sb3_params, strict=True):
         assert th.equal(a, b)
+
+
+def test_set_training_mode_sets_every_modules_flag_as_train_does():
+    from sb3_contcontrol import ADHDP
+
+    model = ADHDP("MlpPolicy", "ThesisTracking-v0", **ADHDP.presets["replay"])
+    policy = model.policy
+    for mode in (False, True, False):
+        policy.set_training_mode(mode)
+        assert all(module.training is mode for module in policy.modules())
+
+    class Custom(nn.Tanh):
+        def train(self, mode=True):  # a module with its own train(): the recursive walk is kept
+            self.seen = mode
+            return super().train(mode)
+
+    model = ADHDP("MlpPolicy", "ThesisTracking-v0", policy_kwargs={"activation_fn": Custom})
+    model.policy.set_training_mode(False)
+    model.policy.set_training_mode(True)
+    assert "_training_flag_modules" not in vars(model.policy)
+    assert all(module.seen is True for module in model.policy.modules() if isinstance(module, Custom))

@@ -129,8 +129,8 @@ class ADHDP(ThesisOffPolicyAlgorithm):
                 self.actor.optimizer.step()
                 actor_losses.append(actor_loss.item())
             if self.critic_target is not None and self.actor_target is not None:
-                polyak_update(self._critic_params, self.critic_target.parameters(), self.tau)
-                polyak_update(self._actor_params, self.actor_target.parameters(), self.tau)
+                polyak_update(self._critic_params, self._critic_target_params, self.tau)
+                polyak_update(self._actor_params, self._actor_target_params, self.tau)
             critic_losses.append(critic_loss.item())
             td_errors.append((target - q_values).mean().item())
             actor_updates.append(float(update_actor))

@@ -126,7 +126,7 @@ class CAI(ThesisOffPolicyAlgorithm):
                 self.actor.optimizer.step()
                 actor_losses.append(actor_loss.item())
             if self.critic_target is not None:
-                polyak_update(self._critic_params, self.critic_target.parameters(), self.tau)
+                polyak_update(self._critic_params, self._critic_target_params, self.tau)
             critic_losses.append(critic_loss.item())
             td_errors.append(td_error.mean().item())
             updated_fractions.append(float(np.mean(counts > 0)) if update_actor else 0.0)

@@ -263,6 +263,9 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         self.critic_target = self.policy.critic_target
         self._actor_params = list(self.actor.parameters())
         self._critic_params = list(self.critic.parameters())
+        # The targets' parameters, listed once (parameters() walks the modules on every call).
+        self._actor_target_params = list(self.actor_target.parameters()) if self.actor_target is not None else []
+        self._critic_target_params = list(self.critic_target.parameters()) if self.critic_target is not None else []
         self._create_forms()
 
     def _create_forms(self) -> None:
@@ -280,6 +283,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             "critic_target",
             "_actor_params",
             "_critic_params",
+            "_actor_target_params",
+            "_critic_target_params",
             "_actor_form",
             "_critic_form",
             "_online_transition",
@@ -336,7 +341,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
                 scaled_action[explore] = np.random.uniform(-1.0, 1.0, (int(explore.sum()), scaled_action.shape[1]))
         if action_noise is not None:
             scaled_action = scaled_action + action_noise()
-        buffer_action = np.minimum(np.maximum(scaled_action, -1.0), 1.0).astype(np.float32)  # np.clip, without its overhead
+        # np.clip(scaled_action, -1, 1) without np.clip's Python wrapper: the same numbers
+        buffer_action = np.minimum(np.maximum(scaled_action, -1.0), 1.0).astype(np.float32)
         return self.policy.unscale_action(buffer_action), buffer_action
 
     def _exploration_center_action(self, observation: th.Tensor) -> th.Tensor:

@@ -218,9 +218,23 @@ class ThesisPolicy(BasePolicy):
         return self._predict(observation, deterministic=deterministic)
 
     def set_training_mode(self, mode: bool) -> None:
-        # SB3 calls this on every collection step; only walk the modules when the mode changes.
-        if mode != self.training:
-            super().set_training_mode(mode)
+        """``nn.Module.train(mode)``, which SB3 calls at every collection step and every update.
+
+        Only when the mode changes; and when no module overrides ``train()``, by setting each module's
+        ``training`` flag from a list made once, which is what the recursive walk does, at a fraction
+        of its cost (in replay mode the mode flips twice a step). A module added to the policy after
+        the first call is not in the list: call ``train()`` itself then."""
+        if mode == self.training:
+            return
+        modules = getattr(self, "_training_flag_modules", None)
+        if modules is None:
+            modules = list(self.modules())
+            if any(type(module).train is not nn.Module.train for module in modules):
+                super().set_training_mode(mode)
+                return
+            self._training_flag_modules = modules
+        for module in modules:
+            vars(module)["training"] = mode  # what nn.Module.__setattr__ does for it, without its checks
 
 
 class ActorCriticPolicy(ThesisPolicy):

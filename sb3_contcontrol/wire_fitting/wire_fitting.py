@@ -101,11 +101,13 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         self.q_net = self.policy.q_net
         self.q_net_target = self.policy.q_net_target
         self._q_params = list(self.q_net.parameters())
+        self._q_target_params = list(self.q_net_target.parameters()) if self.q_net_target is not None else []
         self._actor_form = None  # no actor: the greedy action is the best wire's
         self._wire_forms = self.q_net.closed_forms()
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "q_net", "q_net_target", "_q_params", "_wire_forms"]
+        excluded = ["q_net", "q_net_target", "_q_params", "_q_target_params", "_wire_forms"]
+        return [*super()._excluded_save_params(), *excluded]
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         return ["policy", "q_net.optimizer"], []
@@ -147,7 +149,7 @@ class WireFitting(ThesisOffPolicyAlgorithm):
             loss.backward()
             self.q_net.optimizer.step()
             if self.q_net_target is not None:
-                polyak_update(self._q_params, self.q_net_target.parameters(), self.tau)
+                polyak_update(self._q_params, self._q_target_params, self.tau)
             losses.append(loss.item())
             td_errors.append((target - q_values).mean().item())
 
@@ -188,7 +190,7 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         directions = q_net.closed_form_backward(self._wire_forms, cache, grad_actions, grad_values)
         self._sgd_step(self._q_params, directions, learning_rate)
         if self.q_net_target is not None:
-            polyak_update(self._q_params, self.q_net_target.parameters(), self.online_target_tau)
+            polyak_update(self._q_params, self._q_target_params, self.online_target_tau)
         if self._log_diagnostics:
             self.logger.record_mean("train/td_error", float(td_error.mean()))
             self._record_wires(wire_values[:n], self.logger.record_mean)
@@ -213,7 +215,7 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         directions = th.autograd.grad(q_value, self._q_params, grad_outputs=td_error)
         self._sgd_step(self._q_params, directions, learning_rate)
         if self.q_net_target is not None:
-            polyak_update(self._q_params, self.q_net_target.parameters(), self.online_target_tau)
+            polyak_update(self._q_params, self._q_target_params, self.online_target_tau)
         self.logger.record_mean("train/td_error", float(td_error.mean()))
         self._record_wires(wire_values[:n], self.logger.record_mean)
 
