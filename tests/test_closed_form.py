@@ -192,3 +192,17 @@ def test_set_training_mode_sets_every_modules_flag_as_train_does():
     model.policy.set_training_mode(True)
     assert "_training_flag_modules" not in vars(model.policy)
     assert all(module.seen is True for module in model.policy.modules() if isinstance(module, Custom))
+
+
+def test_adams_foreach_default_learns_the_numbers_of_its_per_tensor_loop():
+    from sb3_contcontrol import CAI
+
+    trained = []
+    for optimizer_kwargs in (None, {"foreach": False}):
+        settings = {**CAI.presets["replay"], "learning_starts": 50, "batch_size": 32}
+        model = CAI("MlpPolicy", "ThesisTracking-v0", seed=3, policy_kwargs={"optimizer_kwargs": optimizer_kwargs},
+                    **settings)  # fmt: skip
+        trained.append(list(model.learn(300).policy.parameters()))
+    assert model.policy.optimizer_kwargs == {"foreach": False}
+    for a, b in zip(*trained, strict=True):
+        assert th.equal(a, b)

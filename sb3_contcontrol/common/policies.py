@@ -173,7 +173,7 @@ class ThesisPolicy(BasePolicy):
     :param features_extractor_kwargs: keyword arguments for the features extractor
     :param normalize_images: whether to divide image observations by 255
     :param optimizer_class: the optimizer of replay mode (thesis mode uses plain SGD)
-    :param optimizer_kwargs: keyword arguments for the optimizer
+    :param optimizer_kwargs: keyword arguments for the optimizer (None with Adam: ``foreach=True``)
     """
 
     def __init__(
@@ -188,6 +188,9 @@ class ThesisPolicy(BasePolicy):
         optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
         optimizer_kwargs: dict[str, Any] | None = None,
     ) -> None:
+        if optimizer_kwargs is None and optimizer_class is th.optim.Adam:
+            # Adam's multi-tensor implementation: on CPU the same numbers as its per-tensor loop, faster.
+            optimizer_kwargs = {"foreach": True}
         super().__init__(
             observation_space,
             action_space,
