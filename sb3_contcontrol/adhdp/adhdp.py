@@ -132,15 +132,17 @@ class ADHDP(ThesisOffPolicyAlgorithm):
                 polyak_update(self._critic_params, self._critic_target_params, self.tau)
                 polyak_update(self._actor_params, self._actor_target_params, self.tau)
             critic_losses.append(critic_loss.item())
-            td_errors.append((target - q_values).mean().item())
-            actor_updates.append(float(update_actor))
+            if self._log_diagnostics:
+                td_errors.append((target - q_values).mean().item())
+                actor_updates.append(float(update_actor))
 
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
         self.logger.record("train/critic_loss", np.mean(critic_losses))
         if actor_losses:
             self.logger.record("train/actor_loss", np.mean(actor_losses))
-        self.logger.record("train/td_error", np.mean(td_errors))
-        self.logger.record("train/actor_update_fraction", np.mean(actor_updates))
+        if td_errors:
+            self.logger.record("train/td_error", np.mean(td_errors))
+            self.logger.record("train/actor_update_fraction", np.mean(actor_updates))
 
     @th.no_grad()
     def _train_online(self) -> None:

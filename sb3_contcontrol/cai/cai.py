@@ -128,14 +128,16 @@ class CAI(ThesisOffPolicyAlgorithm):
             if self.critic_target is not None:
                 polyak_update(self._critic_params, self._critic_target_params, self.tau)
             critic_losses.append(critic_loss.item())
-            td_errors.append(td_error.mean().item())
-            updated_fractions.append(float(np.mean(counts > 0)) if update_actor else 0.0)
+            if self._log_diagnostics:
+                td_errors.append(td_error.mean().item())
+                updated_fractions.append(float(np.mean(counts > 0)) if update_actor else 0.0)
 
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
         self.logger.record("train/critic_loss", np.mean(critic_losses))
         if actor_losses:
             self.logger.record("train/actor_loss", np.mean(actor_losses))
-        self._record_td_statistics(float(np.mean(td_errors)), float(np.mean(updated_fractions)))
+        if td_errors:
+            self._record_td_statistics(float(np.mean(td_errors)), float(np.mean(updated_fractions)))
 
     @th.no_grad()
     def _train_online(self) -> None:

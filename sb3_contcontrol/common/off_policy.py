@@ -318,9 +318,10 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
 
     def _setup_learn(self, *args: Any, **kwargs: Any) -> Any:
         result = super()._setup_learn(*args, **kwargs)
-        # Thesis mode's per-update diagnostics (δ's mean, Interpolating Actors' weight entropy, the
-        # wires' spread, ...) cost a tensor-to-float conversion or more each step: they are computed
-        # when the logger writes somewhere (verbose >= 1, TensorBoard, or a logger set with set_logger).
+        # The per-update diagnostics beyond SB3's losses (δ's mean, the actor-update fraction,
+        # Interpolating Actors' weight entropy, the wires' spread) cost a tensor-to-float conversion or
+        # more each update: they are computed when the logger writes somewhere (verbose >= 1,
+        # TensorBoard, or a logger set with set_logger), in both modes.
         self._log_diagnostics = bool(self.logger.output_formats)
         return result
 

@@ -90,7 +90,8 @@ class InterpolatingActors(ADHDP):
     def _actor_loss(self, observations: th.Tensor) -> th.Tensor:
         """Replay mode's actor loss: eq. 3.7 as ½ Σ_j (f(y_j) - target_scaled_j)², or eq. 3.6 as -Q(s, A(s))."""
         f_y = self.actor.f(self.actor.outputs(observations))
-        self._record_weights(f_y)
+        if self._log_diagnostics:
+            self._record_weights(f_y)
         if self.actor_rule == "gradient":
             return -self.critic(observations, self.actor.interpolate(f_y)).mean()
         scaled_targets = self._scaled_targets(observations, f_y)
@@ -105,7 +106,8 @@ class InterpolatingActors(ADHDP):
 
     def _autograd_actor_directions(self, observations: th.Tensor) -> tuple[th.Tensor, ...]:
         f_y = self.actor.f(self.actor.outputs(observations))
-        self._record_weights(f_y)
+        if self._log_diagnostics:
+            self._record_weights(f_y)
         if self.actor_rule == "gradient":
             # eq. 3.6: ∂Q(s, A(s))/∂θ_A through the normalisation o_i = f(y_i) / Σ_j f(y_j)
             policy_q = self.critic(observations, self.actor.interpolate(f_y))

@@ -151,12 +151,14 @@ class WireFitting(ThesisOffPolicyAlgorithm):
             if self.q_net_target is not None:
                 polyak_update(self._q_params, self._q_target_params, self.tau)
             losses.append(loss.item())
-            td_errors.append((target - q_values).mean().item())
+            if self._log_diagnostics:
+                td_errors.append((target - q_values).mean().item())
 
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
         self.logger.record("train/loss", np.mean(losses))
-        self.logger.record("train/td_error", np.mean(td_errors))
-        self._record_wires(wire_values, self.logger.record)
+        if td_errors:
+            self.logger.record("train/td_error", np.mean(td_errors))
+            self._record_wires(wire_values, self.logger.record)
 
     @th.no_grad()
     def _train_online(self) -> None:
