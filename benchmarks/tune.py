@@ -10,7 +10,8 @@ command started again continues a study where it stopped, in this session or a l
 trial that a killed study left running is marked failed first (and does not count). The shipped
 file's settings are queued as the study's next trial once (``warm_start``), so the best trial is
 at least as good on the tuning seed as what it would replace.
-``--summary`` prints the best trial of every study found.
+``--summary`` prints the best trial of every study found; ``--apply`` writes the best trial of each
+study named by ``--algos``/``--tasks`` into its shipped file, marked with the study (``apply_best``).
 """
 
 import argparse
@@ -20,6 +21,7 @@ import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+from typing import Any
 
 STUDIES = Path(__file__).parent / "studies"
 THESIS_ALGOS = ("wf", "adhdp", "adhdp-delayed", "ia", "ia-delayed", "cai", "cai-var")
@@ -127,6 +129,85 @@ def summary(folder: Path = STUDIES) -> str:
     return "\n".join(lines)
 
 
+def _yaml_value(value: Any) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    if isinstance(value, str) and value.startswith("lin_"):
+        return f"lin_{float(value[4:]):.4g}"
+    return str(value)
+
+
+def _policy_kwargs_text(policy_kwargs: dict[str, Any]) -> str:
+    def literal(value: Any) -> str:
+        if isinstance(value, type):
+            return f"nn.{value.__name__}"
+        if isinstance(value, float):
+            return f"{value:.4g}"
+        return repr(value)
+
+    return '"dict(' + ", ".join(f"{key}={literal(value)}" for key, value in policy_kwargs.items()) + ')"'
+
+
+def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None = None) -> str:
+    """Write a finished study's best trial into the shipped file's entry for ``task`` (values to 4
+    significant digits), marked with the study; when the best trial is the queued shipped settings,
+    only the mark changes (the study kept them). The entry's other keys and comments stay."""
+    import optuna
+
+    from sb3_contcontrol.zoo.config import config_file
+    from sb3_contcontrol.zoo.hyperparams_opt import convert_params
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    path = journal(mode, algo, task)
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    study = optuna.load_study(study_name=f"{mode}__{algo}__{task}", storage=storage)
+    best = study.best_trial
+    file = file or config_file(algo, mode)
+    lines = file.read_text().splitlines()
+    start = lines.index(f"{task}:")
+    end = next((i for i in range(start + 1, len(lines)) if not lines[i].strip()), len(lines))
+    marks = ("  # Tuned", "  # Study", "  # best of", "  # (trial", "  # Command")
+    body = [line for line in lines[start + 1 : end] if not line.startswith(marks)]
+    shown = f"benchmarks/studies/{mode}/{algo}__{task}.log"
+    command = f"python -m benchmarks.tune --mode {mode} --algos {algo} --tasks {task} --trials {trials}"
+    if "shipped" in best.user_attrs:
+        mark = [
+            f"  # Study {study.study_name} ({shown}): its best trial of {len(study.trials)}",
+            f"  # (trial {best.number}, tuning seed 100) is these settings, queued first; kept as they are.",
+            f"  # Command: {command}",
+        ]
+    else:
+        mark = [
+            f"  # Tuned: study {study.study_name} ({shown}),",
+            f"  # best of {len(study.trials)} trials (trial {best.number}), tuning seed 100, values to 4 digits.",
+            f"  # Command: {command}",
+        ]
+        values = convert_params(best.params)
+        policy_kwargs = values.pop("policy_kwargs")
+        index = {line.split(":")[0].strip(): i for i, line in enumerate(body) if line.startswith("  ") and not
+                 line.startswith("    ") and ":" in line}  # fmt: skip
+        new_lines = {key: f"  {key}: {_yaml_value(value)}" for key, value in values.items()}
+        new_lines["policy_kwargs"] = f"  policy_kwargs: {_policy_kwargs_text(policy_kwargs)}"
+        for key, line in new_lines.items():
+            if key in index:
+                body[index[key]] = line
+            else:  # before policy_kwargs (or env_kwargs, or at the end)
+                anchor = index.get("policy_kwargs", index.get("env_kwargs", len(body)))
+                body.insert(anchor, line)
+                index = {k: (i + 1 if i >= anchor else i) for k, i in index.items()}
+    lines[start + 1 : end] = mark + body
+    text = "\n".join(lines) + "\n"
+    tmp = file.with_suffix(".tmp")
+    tmp.write_text(text)
+    tmp.replace(file)  # atomic: the file is never half-written
+    kept = " (the shipped settings)" if "shipped" in best.user_attrs else ""
+    return f"{file}: {task} <- trial {best.number} ({best.value:.1f}){kept}"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--algos", nargs="+", default=list(THESIS_ALGOS), choices=THESIS_ALGOS)
@@ -137,7 +218,14 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="studies at once")
     parser.add_argument("--logs", type=Path, default=Path("results/tune-logs"), help="the zoo's log folder")
     parser.add_argument("--summary", action="store_true", help="only print the best trial of each study")
+    parser.add_argument("--apply", action="store_true", help="write each finished study's best trial into its file")
     args = parser.parse_args()
+    if args.apply:
+        for task in args.tasks:
+            for algo in args.algos:
+                if journal(args.mode, algo, task).exists():
+                    print(apply_best(args.mode, algo, task, args.trials))
+        return
     if not args.summary:
         studies = [(algo, task) for task in args.tasks for algo in args.algos]
         with ThreadPoolExecutor(max_workers=args.jobs) as pool:

@@ -145,3 +145,49 @@ def test_tune_queues_the_shipped_settings_once_and_the_zoo_runs_them_first(tmp_p
     assert model.gamma == pytest.approx(shipped.gamma) and model.reward_scale == pytest.approx(shipped.reward_scale)
     assert model.exploration_std == pytest.approx(shipped.exploration_std)
     assert convert_params(trial.params) == sampled
+
+
+def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monkeypatch):
+    import shutil
+
+    import optuna
+
+    from benchmarks import tune
+    from sb3_contcontrol.zoo import build_model
+    from sb3_contcontrol.zoo.config import config_file, load_entry
+
+    monkeypatch.setattr(tune, "STUDIES", tmp_path / "studies")
+    path = tune.journal("thesis", "cai", "ThesisCartPole-v0")
+    path.parent.mkdir(parents=True)
+    tune.warm_start(path, "thesis", "cai", "ThesisCartPole-v0")
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    study = optuna.load_study(study_name="thesis__cai__ThesisCartPole-v0", storage=storage)
+    shipped = study.ask()
+    study.tell(shipped, 500.0)
+    tuned = {"learning_rate": 0.0123456, "lr_schedule": "linear", "actor_rate_ratio": 0.5, "one_minus_gamma": 0.02,
+             "exploration_std": 0.2, "net_arch": "128", "reward_scale": 3.0}  # fmt: skip
+    study.enqueue_trial(tuned)
+    trial = study.ask()
+    for name, value in tuned.items():  # the sampler's names fix the queued values
+        getattr(trial, "suggest_categorical" if isinstance(value, str) else "suggest_float")(
+            name,
+            *(
+                [["linear", "constant"]]
+                if name == "lr_schedule"
+                else [["128", "64"]]
+                if name == "net_arch"
+                else [1e-4, 10.0]
+            ),  # fmt: skip
+        )
+    study.tell(trial, 900.0)
+    file = tmp_path / "cai.yml"
+    shutil.copy(config_file("cai"), file)
+    assert "trial 1" in tune.apply_best("thesis", "cai", "ThesisCartPole-v0", 24, file)
+    entry = load_entry(file, "ThesisCartPole-v0")
+    assert entry["learning_rate"] == "lin_0.01235" and entry["actor_learning_rate"] == "lin_0.006173"
+    assert entry["gamma"] == pytest.approx(0.98) and entry["policy_kwargs"] == "dict(net_arch=[128])"
+    assert entry["env_kwargs"] == {"reward_mode": "survival"}  # what the trial does not set stays
+    assert "# Tuned: study thesis__cai__ThesisCartPole-v0" in file.read_text()
+    assert load_entry(file, "ThesisTracking-v0") == load_entry(config_file("cai"), "ThesisTracking-v0")
+    model, _ = build_model("cai", "ThesisCartPole-v0", file)
+    assert model.reward_scale == 3.0 and model.exploration_std == 0.2

@@ -2,17 +2,21 @@
 # rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
 
 ThesisTracking-v0:
+  # Tuned: study thesis__adhdp-delayed__ThesisTracking-v0 (benchmarks/studies/thesis/adhdp-delayed__ThesisTracking-v0.log),
+  # best of 25 trials (trial 21), tuning seed 100, values to 4 digits.
+  # Command: python -m benchmarks.tune --mode thesis --algos adhdp-delayed --tasks ThesisTracking-v0 --trials 24
   policy: MlpPolicy
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.95
-  exploration_std: 0.1
-  learning_rate: lin_0.03
-  actor_learning_rate: 0.001  # IA's tuned actor rate; ADHDP itself untuned
-  policy_kwargs: "dict(net_arch=[64])"
+  gamma: 0.8616
+  exploration_std: 0.2464
+  learning_rate: lin_0.09892
+  actor_learning_rate: lin_0.001431
+  reward_scale: 1.059
+  policy_kwargs: "dict(net_arch=[32])"
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy

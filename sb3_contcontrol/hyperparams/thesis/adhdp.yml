@@ -2,15 +2,19 @@
 # rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
 
 ThesisTracking-v0:
+  # Tuned: study thesis__adhdp__ThesisTracking-v0 (benchmarks/studies/thesis/adhdp__ThesisTracking-v0.log),
+  # best of 24 trials (trial 21), tuning seed 100, values to 4 digits.
+  # Command: python -m benchmarks.tune --mode thesis --algos adhdp --tasks ThesisTracking-v0 --trials 24
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.95
-  exploration_std: 0.1
-  learning_rate: lin_0.03
-  actor_learning_rate: 0.001  # IA's tuned actor rate; ADHDP itself untuned
+  gamma: 0.9154
+  exploration_std: 0.344
+  learning_rate: 0.05784
+  actor_learning_rate: 0.004915
+  reward_scale: 0.4138
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisTrackingObstacle-v0:

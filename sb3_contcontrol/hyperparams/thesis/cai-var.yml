@@ -3,7 +3,8 @@
 
 ThesisTracking-v0:
   # Tuned: study thesis__cai-var__ThesisTracking-v0 (benchmarks/studies/thesis/cai-var__ThesisTracking-v0.log),
-  # best of 24 trials (trial 19), tuning seed 100, 100,000 steps; command: python -m benchmarks.tune --algos cai-var
+  # best of 24 trials (trial 19), tuning seed 100, values to 4 digits.
+  # Command: python -m benchmarks.tune --mode thesis --algos cai-var --tasks ThesisTracking-v0 --trials 24
   policy: MlpPolicy
   variance: true  # CACLA+Var
   online: true
@@ -19,6 +20,9 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisTrackingObstacle-v0:
+  # Study thesis__cai-var__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/cai-var__ThesisTrackingObstacle-v0.log): its best trial of 24
+  # (trial 0, tuning seed 100) is these settings, queued first; kept as they are.
+  # Command: python -m benchmarks.tune --mode thesis --algos cai-var --tasks ThesisTrackingObstacle-v0 --trials 24
   policy: MlpPolicy
   variance: true  # CACLA+Var
   online: true
@@ -31,6 +35,9 @@ ThesisTrackingObstacle-v0:
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisCartPole-v0:
+  # Study thesis__cai-var__ThesisCartPole-v0 (benchmarks/studies/thesis/cai-var__ThesisCartPole-v0.log): its best trial of 25
+  # (trial 3, tuning seed 100) is these settings, queued first; kept as they are.
+  # Command: python -m benchmarks.tune --mode thesis --algos cai-var --tasks ThesisCartPole-v0 --trials 24
   policy: MlpPolicy
   variance: true  # CACLA+Var
   online: true

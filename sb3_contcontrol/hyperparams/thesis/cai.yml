@@ -3,7 +3,8 @@
 
 ThesisTracking-v0:
   # Tuned: study thesis__cai__ThesisTracking-v0 (benchmarks/studies/thesis/cai__ThesisTracking-v0.log),
-  # best of 24 trials (trial 12), tuning seed 100, 100,000 steps; command: python -m benchmarks.tune --algos cai
+  # best of 24 trials (trial 12), tuning seed 100, values to 4 digits.
+  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTracking-v0 --trials 24
   policy: MlpPolicy
   online: true
   learning_starts: 0
@@ -12,11 +13,14 @@ ThesisTracking-v0:
   gamma: 0.9663
   exploration_std: 0.3385
   learning_rate: lin_0.009513
-  actor_learning_rate: lin_0.006670
+  actor_learning_rate: lin_0.00667
   reward_scale: 9.391
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisTrackingObstacle-v0:
+  # Study thesis__cai__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/cai__ThesisTrackingObstacle-v0.log): its best trial of 24
+  # (trial 0, tuning seed 100) is these settings, queued first; kept as they are.
+  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTrackingObstacle-v0 --trials 24
   policy: MlpPolicy
   online: true
   learning_starts: 0
@@ -28,6 +32,9 @@ ThesisTrackingObstacle-v0:
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisCartPole-v0:
+  # Study thesis__cai__ThesisCartPole-v0 (benchmarks/studies/thesis/cai__ThesisCartPole-v0.log): its best trial of 26
+  # (trial 3, tuning seed 100) is these settings, queued first; kept as they are.
+  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisCartPole-v0 --trials 24
   policy: MlpPolicy
   online: true
   learning_starts: 0
