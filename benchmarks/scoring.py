@@ -36,6 +36,8 @@ def evaluate(policy: Any, env_id: str, n_episodes: int = 10, seed: int = 10_000)
     the score is always the raw task's.
     """
     normalizer = policy.get_vec_normalize_env() if hasattr(policy, "get_vec_normalize_env") else None
+    # The thesis's methods have a lean greedy_action (predict's numbers without its per-call overhead).
+    greedy = getattr(policy, "greedy_action", None) or (lambda seen: policy.predict(seen, deterministic=True)[0])
     env = gym.make(env_id)
     scores = []
     for episode in range(n_episodes):
@@ -43,7 +45,7 @@ def evaluate(policy: Any, env_id: str, n_episodes: int = 10, seed: int = 10_000)
         rewards, infos, done = [], [], False
         while not done:
             seen = normalizer.normalize_obs(observation) if normalizer is not None else observation
-            action, _ = policy.predict(seen, deterministic=True)
+            action = greedy(seen)
             observation, reward, terminated, truncated, info = env.step(action)
             rewards.append(float(reward))
             infos.append(info)

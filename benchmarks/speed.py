@@ -4,6 +4,7 @@
     python -m benchmarks.speed --mode replay --steps 3000 --rounds 3
     python -m benchmarks.speed --rss 100000          # peak memory of a 100,000-step run of each
     python -m benchmarks.speed --profile CAI         # where one method's time goes
+    python -m benchmarks.speed --evaluation          # the harness's evaluation: greedy_action against predict
 
 Thesis mode: every method with its thesis-mode preset and one hidden layer of 64 units; DDPG
 as close to online learning as SB3's DDPG goes (batch size 1, buffer size 1, learning from the
@@ -87,6 +88,36 @@ def peak_rss(name: str, mode: str, env_id: str, steps: int) -> float:
     return int(output.split()[-1]) / 1024  # ru_maxrss is in KiB on Linux
 
 
+def evaluation_speed(names: list[str], env_id: str, rounds: int) -> None:
+    """µs per greedy evaluation step (the policy's action plus the env's step), through SB3's
+    ``predict`` and through the methods' ``greedy_action``, in turns; the same episodes and scores."""
+    import numpy as np
+
+    from benchmarks.scoring import evaluate
+
+    class Predict:  # the model seen through predict() only
+        def __init__(self, model: Any) -> None:
+            self.predict = model.predict
+
+    print("| method | predict (µs/step) | greedy_action (µs/step) | ratio |\n|---|---|---|---|")
+    for name in names:
+        model = make_method(name, "thesis")(env_id)
+        model.learn(300)
+        times: dict[str, list[float]] = {"predict": [], "greedy": []}
+        for _ in range(rounds):
+            for key, policy in (("predict", Predict(model)), ("greedy", model)):
+                start = time.perf_counter()
+                scores = evaluate(policy, env_id, n_episodes=3)
+                steps = 3 * 1000 if env_id == "ThesisCartPole-v0" else 3 * 300
+                times[key].append((time.perf_counter() - start) / max(steps, 1) * 1e6)
+                if key == "predict":
+                    reference = scores
+                else:
+                    assert np.array_equal(scores, reference), "greedy_action changed the scores"
+        slow, fast = statistics.median(times["predict"]), statistics.median(times["greedy"])
+        print(f"| {name} | {slow:.0f} | {fast:.0f} | {slow / fast:.2f} |", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--env", default="ThesisCartPole-v0")
@@ -96,6 +127,7 @@ def main() -> None:
     parser.add_argument("--methods", nargs="+", help="a subset of the thesis's variants (the baseline always runs)")
     parser.add_argument("--rss", type=int, metavar="STEPS", help="instead: peak memory of a run of STEPS steps")
     parser.add_argument("--profile", metavar="METHOD", help="instead: profile one method (or the baseline)")
+    parser.add_argument("--evaluation", action="store_true", help="instead: time the evaluation's greedy steps")
     args = parser.parse_args()
     th.set_num_threads(1)
 
@@ -112,6 +144,10 @@ def main() -> None:
         profile = cProfile.Profile()
         profile.runcall(model.learn, args.steps, reset_num_timesteps=False)
         pstats.Stats(profile).sort_stats("tottime").print_stats(25)
+        return
+
+    if args.evaluation:
+        evaluation_speed(names[1:], args.env, args.rounds)
         return
 
     if args.rss is not None:

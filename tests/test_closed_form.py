@@ -206,3 +206,21 @@ def test_adams_foreach_default_learns_the_numbers_of_its_per_tensor_loop():
     assert model.policy.optimizer_kwargs == {"foreach": False}
     for a, b in zip(*trained, strict=True):
         assert th.equal(a, b)
+
+
+@pytest.mark.parametrize("env_id", ["ThesisTracking-v0", "Pendulum-v1"])
+def test_greedy_action_is_predicts_deterministic_action(env_id):
+    import gymnasium as gym
+    import numpy as np
+
+    from sb3_contcontrol import ADHDP, CAI, InterpolatingActors, WireFitting
+
+    for algorithm in (WireFitting, ADHDP, InterpolatingActors, CAI):
+        model = algorithm("MlpPolicy", env_id, seed=0, **algorithm.presets["thesis"])
+        model.learn(300)
+        env = gym.make(env_id)
+        observation, _ = env.reset(seed=1)
+        for _ in range(50):
+            action = model.greedy_action(observation)
+            assert np.array_equal(action, model.predict(observation, deterministic=True)[0]), algorithm.__name__
+            observation, *_ = env.step(action)

@@ -346,18 +346,43 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         buffer_action = np.minimum(np.maximum(scaled_action, -1.0), 1.0).astype(np.float32)
         return self.policy.unscale_action(buffer_action), buffer_action
 
-    def _exploration_center_action(self, observation: th.Tensor) -> th.Tensor:
-        """What exploration is added to: clip(A(s)), the greedy action, or with ``exploration_center="raw"``
-        the actor's unclipped A(s). Through the actor's closed form when it has one (the same numbers)."""
+    def _greedy_scaled_action(self, observation: th.Tensor) -> th.Tensor:
+        """clip(A(s)) in the scaled space, as ``policy._predict`` computes it; through the actor's closed
+        form when it has one (the same numbers)."""
         form = self._actor_form
         if form is not None and form.mlp is not None:
             with th.no_grad():
-                action = self.actor.from_net_output(form.mlp.forward(observation)[0])  # A(s), maybe outside [-1, 1]
-            return action if self.exploration_center == "raw" else action.clamp(-1.0, 1.0)
+                return self.actor.from_net_output(form.mlp.forward(observation)[0]).clamp(-1.0, 1.0)
         with th.no_grad():
-            if self.exploration_center == "raw" and getattr(self.policy, "actor", None) is not None:
-                return self.policy.actor(observation)
             return self.policy._predict(observation)
+
+    def _exploration_center_action(self, observation: th.Tensor) -> th.Tensor:
+        """What exploration is added to: clip(A(s)), the greedy action, or with ``exploration_center="raw"``
+        the actor's unclipped A(s)."""
+        if self.exploration_center == "raw" and getattr(self.policy, "actor", None) is not None:
+            form = self._actor_form
+            with th.no_grad():
+                if form is not None and form.mlp is not None:
+                    return self.actor.from_net_output(form.mlp.forward(observation)[0])
+                return self.policy.actor(observation)
+        return self._greedy_scaled_action(observation)
+
+    def greedy_action(self, observation: np.ndarray) -> np.ndarray:
+        """``predict(observation, deterministic=True)[0]`` for one observation of a flat ``Box`` space,
+        the same numbers without ``predict``'s per-call checks and conversions (evaluations call it at
+        every step). Other observations go through ``predict``.
+
+        :param observation: one observation (not a batch), as the env returns it
+        :return: the greedy action in the env's action space
+        """
+        observation = np.asarray(observation)
+        space = self.observation_space
+        if not (isinstance(space, spaces.Box) and len(space.shape) == 1 and observation.shape == space.shape):
+            return self.predict(observation, deterministic=True)[0]
+        self.policy.set_training_mode(False)
+        scaled = self._greedy_scaled_action(th.as_tensor(observation.reshape(1, -1), device=self.device))
+        action = scaled.cpu().numpy().reshape((-1, *self.action_space.shape))
+        return self.policy.unscale_action(action).squeeze(axis=0)
 
     def _on_step(self) -> None:
         if self.exploration == "epsilon_greedy":

@@ -221,10 +221,10 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         self.logger.record_mean("train/td_error", float(td_error.mean()))
         self._record_wires(wire_values[:n], self.logger.record_mean)
 
-    def _exploration_center_action(self, observation: th.Tensor) -> th.Tensor:
+    def _greedy_scaled_action(self, observation: th.Tensor) -> th.Tensor:
         """The greedy action, the best wire's, through the closed form when there is one (the same numbers)."""
         if self._wire_forms is None:
-            return super()._exploration_center_action(observation)
+            return super()._greedy_scaled_action(observation)
         with th.no_grad():
             wire_actions, wire_values, _ = self.q_net.closed_form_wires(self._wire_forms, observation)
         best = wire_values.argmax(dim=1)
