@@ -33,6 +33,8 @@ ThesisCartPole-v0:
   exploration_std: 0.3
   learning_rate: 0.001  # tuned for Wire Fitting, seed 100 (0.01 diverges)
   policy_kwargs: "dict(net_arch=[64], n_wires=9)"
+  env_kwargs:
+    reward_mode: survival  # +1 a step, as every method's cart pole: the evaluations (and Optuna) see balanced steps
 
 Pendulum-v1:
   policy: MlpPolicy
