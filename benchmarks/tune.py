@@ -10,18 +10,23 @@ command started again continues a study where it stopped, in this session or a l
 trial that a killed study left running is marked failed first (and does not count). The shipped
 file's settings are queued as the study's next trial once (``warm_start``), so the best trial is
 at least as good on the tuning seed as what it would replace.
-``--summary`` prints the best trial of every study found; ``--apply`` writes the best trial of each
-study named by ``--algos``/``--tasks`` into its shipped file, marked with the study (``apply_best``).
+``--summary`` prints the best trial of every study found; ``--validate K`` trains each study's K best
+trials again on other tuning seeds (``--validation-seeds``, 101-103) and records the best mean;
+``--apply`` writes each study's chosen trial (validated, or else its best) into its shipped file,
+marked with the study (``apply_best``).
 """
 
 import argparse
+import json
 import os
 import subprocess
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 STUDIES = Path(__file__).parent / "studies"
 THESIS_ALGOS = ("wf", "adhdp", "adhdp-delayed", "ia", "ia-delayed", "cai", "cai-var")
@@ -135,7 +140,10 @@ def _yaml_value(value: Any) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
-        return f"{value:.4g}"
+        text = f"{value:.4g}"
+        if "e" in text and "." not in text:  # YAML 1.1 reads 1e-05 as a string, 1.0e-05 as a float
+            text = text.replace("e", ".0e")
+        return text
     if isinstance(value, str) and value.startswith("lin_"):
         return f"lin_{float(value[4:]):.4g}"
     return str(value)
@@ -166,24 +174,39 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
     storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
     study = optuna.load_study(study_name=f"{mode}__{algo}__{task}", storage=storage)
     best = study.best_trial
+    validation = study.user_attrs.get("validation")
+    if validation is not None:
+        best = study.trials[validation["chosen"]]
     file = file or config_file(algo, mode)
     lines = file.read_text().splitlines()
     start = lines.index(f"{task}:")
     end = next((i for i in range(start + 1, len(lines)) if not lines[i].strip()), len(lines))
-    marks = ("  # Tuned", "  # Study", "  # best of", "  # (trial", "  # Command")
+    marks = ("  # Tuned", "  # Study", "  # best of", "  # trial", "  # (trial", "  # Command", "  # Chosen")
+    marks += ("  # (the top",)
     body = [line for line in lines[start + 1 : end] if not line.startswith(marks)]
     shown = f"benchmarks/studies/{mode}/{algo}__{task}.log"
     command = f"python -m benchmarks.tune --mode {mode} --algos {algo} --tasks {task} --trials {trials}"
+    if validation is not None:
+        seeds = " ".join(str(seed) for seed in validation["seeds"])
+        chosen_by = [
+            f"  # Chosen by validation: the top trials trained again on tuning seeds {seeds}, the best mean",
+            f"  # (the top trial on seed 100 alone: {study.best_trial.number}); python -m benchmarks.tune --validate"
+            f" {validation['top']} --validation-seeds {seeds} --mode {mode} --algos {algo} --tasks {task}",
+        ]
+    else:
+        chosen_by = []
     if "shipped" in best.user_attrs:
         mark = [
-            f"  # Study {study.study_name} ({shown}): its best trial of {len(study.trials)}",
-            f"  # (trial {best.number}, tuning seed 100) is these settings, queued first; kept as they are.",
+            f"  # Study {study.study_name} ({shown}): its chosen trial of {len(study.trials)}",
+            f"  # (trial {best.number}) is these settings, queued first; kept as they are.",
+            *chosen_by,
             f"  # Command: {command}",
         ]
     else:
         mark = [
             f"  # Tuned: study {study.study_name} ({shown}),",
-            f"  # best of {len(study.trials)} trials (trial {best.number}), tuning seed 100, values to 4 digits.",
+            f"  # trial {best.number} of {len(study.trials)}, tuning seed 100, values to 4 digits.",
+            *chosen_by,
             f"  # Command: {command}",
         ]
         values = convert_params(best.params)
@@ -208,6 +231,64 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
     return f"{file}: {task} <- trial {best.number} ({best.value:.1f}){kept}"
 
 
+def validate(
+    mode: str, algo: str, task: str, top: int, seeds: list[int], steps: int, jobs: int = 1
+) -> tuple[int, dict[int, float]]:
+    """Train the study's ``top`` best trials (and the queued shipped settings) again on other tuning
+    seeds, ``benchmarks.learning``'s protocol (10 greedy episodes), and choose the trial with the best
+    mean final score: one tuning seed per trial favours the lucky trial (README). The runs are kept in
+    ``benchmarks/studies/MODE/ALGO__TASK.validation.jsonl`` (a finished run is not run again) and the
+    choice in the study's user attribute ``validation``, which :func:`apply_best` then follows.
+
+    :return: the chosen trial's number and each candidate's mean score
+    """
+    import optuna
+
+    from benchmarks import learning
+    from benchmarks.configs import THESIS_METHODS
+    from sb3_contcontrol.zoo.hyperparams_opt import convert_params
+
+    if any(seed < TUNING_SEED for seed in seeds):
+        raise ValueError(f"validation seeds {seeds}: tuning seeds are {TUNING_SEED} and up (0-9 are for evaluation)")
+    method = next(name for name, zoo_name in THESIS_METHODS.items() if zoo_name == algo)
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    path = journal(mode, algo, task)
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    study = optuna.load_study(study_name=f"{mode}__{algo}__{task}", storage=storage)
+    complete = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
+    candidates = sorted(complete, key=lambda t: t.value, reverse=True)[:top]
+    candidates += [t for t in complete if "shipped" in t.user_attrs and t not in candidates]
+    out = path.with_suffix(".validation.jsonl")
+    done = {learning.key(record) for record in learning.load(out)}
+    plan = []
+    for trial in candidates:
+        overrides = json.loads(json.dumps(convert_params(trial.params), default=_json_default))
+        for seed in seeds:
+            if learning.planned_key(method, task, seed, steps, mode, overrides) not in done:
+                plan.append((trial.number, overrides, seed))
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        futures = {
+            pool.submit(learning.run_one, method, task, seed, steps, 10, overrides, mode): number
+            for number, overrides, seed in plan
+        }
+        for future in as_completed(futures):
+            learning.append(out, {**future.result(), "trial": futures[future]})
+    records = [record for record in learning.load(out) if record.get("steps") == steps]
+    means = {
+        trial.number: float(np.mean([r["final_score"] for r in records if r["trial"] == trial.number]))
+        for trial in candidates
+    }
+    chosen = max(means, key=lambda number: means[number])
+    study.set_user_attr("validation", {"top": top, "seeds": seeds, "steps": steps, "means": means, "chosen": chosen})
+    return chosen, means
+
+
+def _json_default(value: Any) -> Any:
+    if isinstance(value, type):  # an activation class in policy_kwargs
+        return f"nn.{value.__name__}"
+    return str(value)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--algos", nargs="+", default=list(THESIS_ALGOS), choices=THESIS_ALGOS)
@@ -219,7 +300,19 @@ def main() -> None:
     parser.add_argument("--logs", type=Path, default=Path("results/tune-logs"), help="the zoo's log folder")
     parser.add_argument("--summary", action="store_true", help="only print the best trial of each study")
     parser.add_argument("--apply", action="store_true", help="write each finished study's best trial into its file")
+    parser.add_argument("--validate", type=int, metavar="K", help="train each study's K best trials on more seeds")
+    parser.add_argument("--validation-seeds", type=int, nargs="+", default=[101, 102, 103])
     args = parser.parse_args()
+    if args.validate:
+        for task in args.tasks:
+            for algo in args.algos:
+                if journal(args.mode, algo, task).exists():
+                    chosen, means = validate(
+                        args.mode, algo, task, args.validate, args.validation_seeds, args.steps, args.jobs
+                    )
+                    shown = ", ".join(f"trial {number}: {mean:.3f}" for number, mean in means.items())
+                    print(f"{args.mode} {algo} {task}: chose trial {chosen} ({shown})", flush=True)
+        return
     if args.apply:
         for task in args.tasks:
             for algo in args.algos:

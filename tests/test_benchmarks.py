@@ -191,3 +191,37 @@ def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monke
     assert load_entry(file, "ThesisTracking-v0") == load_entry(config_file("cai"), "ThesisTracking-v0")
     model, _ = build_model("cai", "ThesisCartPole-v0", file)
     assert model.reward_scale == 3.0 and model.exploration_std == 0.2
+
+
+def test_validation_trains_the_top_trials_on_other_tuning_seeds_and_apply_follows_it(tmp_path, monkeypatch):
+    import shutil
+
+    import optuna
+
+    from benchmarks import tune
+    from sb3_contcontrol.zoo.config import config_file, load_entry
+    from sb3_contcontrol.zoo.hyperparams_opt import sampler
+
+    monkeypatch.setattr(tune, "STUDIES", tmp_path / "studies")
+    path = tune.journal("thesis", "cai", "ThesisTracking-v0")
+    path.parent.mkdir(parents=True)
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    study = optuna.create_study(study_name="thesis__cai__ThesisTracking-v0", storage=storage, direction="maximize")
+    for value, rate in ((-1.0, 0.02), (-2.0, 1e-5)):  # the better trial on seed 100 first
+        values = {"learning_rate": rate, "lr_schedule": "constant", "actor_rate_ratio": 1.0, "one_minus_gamma": 0.05}
+        study.enqueue_trial({**values, "exploration_std": 0.1, "net_arch": "32", "reward_scale": 1.0})
+        trial = study.ask()
+        sampler("cai")(trial, 1, 1, {})
+        study.tell(trial, value)
+    with pytest.raises(ValueError, match="tuning seeds"):
+        tune.validate("thesis", "cai", "ThesisTracking-v0", top=2, seeds=[5], steps=200)
+    chosen, means = tune.validate("thesis", "cai", "ThesisTracking-v0", top=2, seeds=[101], steps=200)
+    assert set(means) == {0, 1} and chosen == max(means, key=means.get)
+    records = [json.loads(line) for line in path.with_suffix(".validation.jsonl").read_text().splitlines()]
+    assert sorted((r["trial"], r["seed"]) for r in records) == [(0, 101), (1, 101)]
+    assert tune.validate("thesis", "cai", "ThesisTracking-v0", top=2, seeds=[101], steps=200) == (chosen, means)
+    file = tmp_path / "cai.yml"
+    shutil.copy(config_file("cai"), file)
+    tune.apply_best("thesis", "cai", "ThesisTracking-v0", 24, file)
+    rate = load_entry(file, "ThesisTracking-v0")["learning_rate"]  # a float, also when small (1.0e-05)
+    assert rate == (0.02 if chosen == 0 else 1e-05) and "Chosen by validation" in file.read_text()
