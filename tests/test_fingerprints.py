@@ -4,8 +4,8 @@ A fingerprint is a hash of every parameter (and the learning state kept beside t
 fixed-seed run of 2,000 steps on the cart pole (survival reward: a reward on every step, and
 episodes that end). They were recorded before any change to the hot path, for every variant,
 both explorations, one and two envs, plus VecNormalize and the thesis-mode options that take
-their own branch. A speed-up that changes a fingerprint changes the method: it needs its own
-reason and a deliberate re-recording:
+their own branch, and a few replay-mode runs (600 steps). A speed-up that changes a fingerprint
+changes the method: it needs its own reason and a deliberate re-recording:
 
     python -m tests.test_fingerprints --write
 
@@ -78,6 +78,18 @@ EXTRAS: dict[str, tuple[str, dict[str, Any], bool]] = {
 }
 
 
+# Replay mode's few: its own speed-ups (the actor step's graph without the critic's parameters,
+# Adam's foreach implementation, the training-mode flags) must not change its numbers either.
+REPLAY = {"online": False, "learning_starts": 100, "batch_size": 32, "tau": 0.005, "learning_rate": 1e-3}
+REPLAY_CASES: dict[str, tuple[str, dict[str, Any], bool]] = {
+    "replay/wf": ("wf", REPLAY, False),
+    "replay/adhdp": ("adhdp", REPLAY, False),
+    "replay/ia": ("ia", REPLAY, False),
+    "replay/ia-gradient-rule": ("ia", {**REPLAY, "actor_rule": "gradient"}, False),
+    "replay/cai-var": ("cai-var", REPLAY, False),
+}
+
+
 def cases() -> dict[str, tuple[str, dict[str, Any], int, bool]]:
     grid = {
         f"{variant}/{exploration}/{n_envs}env": (variant, {"exploration": exploration}, n_envs, False)
@@ -85,7 +97,8 @@ def cases() -> dict[str, tuple[str, dict[str, Any], int, bool]]:
         for exploration in ("gaussian", "epsilon_greedy")
         for n_envs in (1, 2)
     }
-    return {**grid, **{name: (variant, kwargs, 1, normalize) for name, (variant, kwargs, normalize) in EXTRAS.items()}}
+    extras = {**EXTRAS, **REPLAY_CASES}
+    return {**grid, **{name: (variant, kwargs, 1, normalize) for name, (variant, kwargs, normalize) in extras.items()}}
 
 
 def fingerprint(variant: str, kwargs: dict[str, Any], n_envs: int, normalize: bool) -> str:
@@ -95,7 +108,7 @@ def fingerprint(variant: str, kwargs: dict[str, Any], n_envs: int, normalize: bo
         env = VecNormalize(env)
     settings = {**algorithm.presets["thesis"], "policy_kwargs": {"net_arch": [64]}, **variant_kwargs, **kwargs}
     model = algorithm("MlpPolicy", env, seed=0, **settings)
-    model.learn(STEPS)
+    model.learn(STEPS if settings["online"] else 600)
     digest = hashlib.sha256()
     for name, tensor in model.policy.state_dict().items():
         digest.update(name.encode())

@@ -123,9 +123,17 @@ class ADHDP(ThesisOffPolicyAlgorithm):
             update_actor = self._draw_actor_update()
             if update_actor:
                 # Actor: ascend Q(s, A(s)) (eq. 3.5; Interpolating Actors replaces this by eq. 3.7).
-                actor_loss = self._actor_loss(data.observations)
-                self.actor.optimizer.zero_grad()
-                actor_loss.backward()
+                # Only the actor's optimizer steps: the critic's parameters are left out of this graph,
+                # so backward() computes no gradient for them (the critic's step above zeroed its own).
+                for param in self._critic_params:
+                    param.requires_grad_(False)
+                try:
+                    actor_loss = self._actor_loss(data.observations)
+                    self.actor.optimizer.zero_grad()
+                    actor_loss.backward()
+                finally:
+                    for param in self._critic_params:
+                        param.requires_grad_(True)
                 self.actor.optimizer.step()
                 actor_losses.append(actor_loss.item())
             if self.critic_target is not None and self.actor_target is not None:
