@@ -19,17 +19,21 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[32])"
 
 ThesisTrackingObstacle-v0:
+  # Tuned: study thesis__adhdp-delayed__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/adhdp-delayed__ThesisTrackingObstacle-v0.log),
+  # trial 15 of 25, tuning seed 100, values to 4 digits.
+  # Command: python -m benchmarks.tune --mode thesis --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0 --trials 24
   policy: MlpPolicy
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.95
-  exploration_std: 0.1
-  learning_rate: lin_0.03
-  actor_learning_rate: 0.001
-  policy_kwargs: "dict(net_arch=[64])"
+  gamma: 0.9773
+  exploration_std: 0.2284
+  learning_rate: lin_0.001585
+  actor_learning_rate: lin_5.538e-05
+  reward_scale: 3.382
+  policy_kwargs: "dict(net_arch=[128])"
 
 ThesisCartPole-v0:
   policy: MlpPolicy

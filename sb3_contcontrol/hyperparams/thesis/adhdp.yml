@@ -18,15 +18,19 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisTrackingObstacle-v0:
+  # Tuned: study thesis__adhdp__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/adhdp__ThesisTrackingObstacle-v0.log),
+  # trial 18 of 24, tuning seed 100, values to 4 digits.
+  # Command: python -m benchmarks.tune --mode thesis --algos adhdp --tasks ThesisTrackingObstacle-v0 --trials 24
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.95
-  exploration_std: 0.1
-  learning_rate: lin_0.03
-  actor_learning_rate: 0.001
+  gamma: 0.8758
+  exploration_std: 0.3783
+  learning_rate: 0.002732
+  actor_learning_rate: 7.293e-05
+  reward_scale: 2.844
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisCartPole-v0:
