@@ -36,16 +36,20 @@ ThesisTrackingObstacle-v0:
   policy_kwargs: "dict(net_arch=[128])"
 
 ThesisCartPole-v0:
+  # Tuned: study thesis__adhdp-delayed__ThesisCartPole-v0 (benchmarks/studies/thesis/adhdp-delayed__ThesisCartPole-v0.log),
+  # trial 21 of 24, tuning seed 100, values to 4 digits.
+  # Command: python -m benchmarks.tune --mode thesis --algos adhdp-delayed --tasks ThesisCartPole-v0 --trials 24
   policy: MlpPolicy
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.99
-  exploration_std: 0.3
-  learning_rate: 0.01
-  actor_learning_rate: 0.001  # IA's tuned actor rate; ADHDP itself untuned
+  gamma: 0.9444
+  exploration_std: 0.401
+  learning_rate: lin_0.001312
+  actor_learning_rate: lin_0.0003401
+  reward_scale: 1.386
   policy_kwargs: "dict(net_arch=[64])"
   env_kwargs:
     reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps

@@ -24,15 +24,21 @@ ThesisTrackingObstacle-v0:
   policy_kwargs: "dict(net_arch=[64], n_wires=9)"
 
 ThesisCartPole-v0:
+  # Tuned: study thesis__wf__ThesisCartPole-v0 (benchmarks/studies/thesis/wf__ThesisCartPole-v0.log),
+  # trial 6 of 24, tuning seed 100, values to 4 digits.
+  # Command: python -m benchmarks.tune --mode thesis --algos wf --tasks ThesisCartPole-v0 --trials 24
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.99
-  exploration_std: 0.3
-  learning_rate: 0.001  # tuned for Wire Fitting, seed 100 (0.01 diverges)
-  policy_kwargs: "dict(net_arch=[64], n_wires=9)"
+  gamma: 0.9883
+  exploration_std: 0.3082
+  learning_rate: 0.00231
+  reward_scale: 0.2451
+  advantage_scaling: 0.3948
+  online_target_tau: null
+  policy_kwargs: "dict(net_arch=[64], n_wires=9, smoothing=0.01855, relative_smoothing=False)"
   env_kwargs:
     reward_mode: survival  # +1 a step, as every method's cart pole: the evaluations (and Optuna) see balanced steps
 
