@@ -3,7 +3,9 @@
 
 ThesisTracking-v0:
   # Tuned: study thesis__adhdp-delayed__ThesisTracking-v0 (benchmarks/studies/thesis/adhdp-delayed__ThesisTracking-v0.log),
-  # best of 25 trials (trial 21), tuning seed 100, values to 4 digits.
+  # trial 18 of 25, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
+  # (the top trial on seed 100 alone: 21); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos adhdp-delayed --tasks ThesisTracking-v0
   # Command: python -m benchmarks.tune --mode thesis --algos adhdp-delayed --tasks ThesisTracking-v0 --trials 24
   policy: MlpPolicy
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
@@ -11,12 +13,12 @@ ThesisTracking-v0:
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.8616
-  exploration_std: 0.2464
-  learning_rate: lin_0.09892
-  actor_learning_rate: lin_0.001431
-  reward_scale: 1.059
-  policy_kwargs: "dict(net_arch=[32])"
+  gamma: 0.9283
+  exploration_std: 0.09843
+  learning_rate: lin_0.02835
+  actor_learning_rate: lin_0.0002946
+  reward_scale: 0.6176
+  policy_kwargs: "dict(net_arch=[64, 64])"
 
 ThesisTrackingObstacle-v0:
   # Tuned: study thesis__adhdp-delayed__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/adhdp-delayed__ThesisTrackingObstacle-v0.log),

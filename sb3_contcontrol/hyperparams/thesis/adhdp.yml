@@ -3,18 +3,20 @@
 
 ThesisTracking-v0:
   # Tuned: study thesis__adhdp__ThesisTracking-v0 (benchmarks/studies/thesis/adhdp__ThesisTracking-v0.log),
-  # best of 24 trials (trial 21), tuning seed 100, values to 4 digits.
+  # trial 22 of 24, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
+  # (the top trial on seed 100 alone: 21); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos adhdp --tasks ThesisTracking-v0
   # Command: python -m benchmarks.tune --mode thesis --algos adhdp --tasks ThesisTracking-v0 --trials 24
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.9154
-  exploration_std: 0.344
-  learning_rate: 0.05784
-  actor_learning_rate: 0.004915
-  reward_scale: 0.4138
+  gamma: 0.9322
+  exploration_std: 0.456
+  learning_rate: 0.09674
+  actor_learning_rate: 0.02496
+  reward_scale: 0.1093
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisTrackingObstacle-v0:
