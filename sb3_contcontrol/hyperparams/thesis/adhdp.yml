@@ -36,6 +36,9 @@ ThesisTrackingObstacle-v0:
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisCartPole-v0:
+  # Study thesis__adhdp__ThesisCartPole-v0 (benchmarks/studies/thesis/adhdp__ThesisCartPole-v0.log): its chosen trial of 25
+  # (trial 0) is these settings, queued first; kept as they are.
+  # Command: python -m benchmarks.tune --mode thesis --algos adhdp --tasks ThesisCartPole-v0 --trials 24
   policy: MlpPolicy
   online: true
   learning_starts: 0

@@ -28,6 +28,9 @@ ThesisTrackingObstacle-v0:
   policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
 
 ThesisCartPole-v0:
+  # Study thesis__ia-delayed__ThesisCartPole-v0 (benchmarks/studies/thesis/ia-delayed__ThesisCartPole-v0.log): its chosen trial of 24
+  # (trial 0) is these settings, queued first; kept as they are.
+  # Command: python -m benchmarks.tune --mode thesis --algos ia-delayed --tasks ThesisCartPole-v0 --trials 24
   policy: MlpPolicy
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
