@@ -179,12 +179,6 @@ class ADHDP(ThesisOffPolicyAlgorithm):
             self.logger.record_mean("train/td_error", float(td_error.mean()))
             self.logger.record_mean("train/actor_update_fraction", float(update_actor))
 
-    def _actor_action(self, observations: th.Tensor) -> th.Tensor:
-        """A(s), unclipped and detached."""
-        if self._actor_form.mlp is not None:
-            return self.actor.from_net_output(self._actor_form.mlp.forward(observations)[0])
-        return self.actor(observations)
-
     def _dq_da(self, observations: th.Tensor, actions: th.Tensor) -> th.Tensor:
         """∂Q(s, a)/∂a at the given actions, for each sample (the gradient of Σ Q over the batch)."""
         q_value, cache = self._critic_form.forward(observations, actions)

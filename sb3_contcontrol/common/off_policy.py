@@ -346,25 +346,26 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         buffer_action = np.minimum(np.maximum(scaled_action, -1.0), 1.0).astype(np.float32)
         return self.policy.unscale_action(buffer_action), buffer_action
 
-    def _greedy_scaled_action(self, observation: th.Tensor) -> th.Tensor:
-        """clip(A(s)) in the scaled space, as ``policy._predict`` computes it; through the actor's closed
-        form when it has one (the same numbers)."""
+    def _actor_action(self, observation: th.Tensor) -> th.Tensor:
+        """A(s), unclipped and detached: through the actor's closed form when it has one (the same numbers)."""
         form = self._actor_form
-        if form is not None and form.mlp is not None:
-            with th.no_grad():
-                return self.actor.from_net_output(form.mlp.forward(observation)[0]).clamp(-1.0, 1.0)
         with th.no_grad():
-            return self.policy._predict(observation)
+            if form is not None and form.mlp is not None:
+                return self.actor.from_net_output(form.mlp.forward(observation)[0])
+            return self.actor(observation)
+
+    def _greedy_scaled_action(self, observation: th.Tensor) -> th.Tensor:
+        """clip(A(s)) in the scaled space, as ``policy._predict`` computes it."""
+        if self._actor_form is None:  # no actor (Wire Fitting overrides this)
+            with th.no_grad():
+                return self.policy._predict(observation)
+        return self._actor_action(observation).clamp(-1.0, 1.0)
 
     def _exploration_center_action(self, observation: th.Tensor) -> th.Tensor:
         """What exploration is added to: clip(A(s)), the greedy action, or with ``exploration_center="raw"``
         the actor's unclipped A(s)."""
-        if self.exploration_center == "raw" and getattr(self.policy, "actor", None) is not None:
-            form = self._actor_form
-            with th.no_grad():
-                if form is not None and form.mlp is not None:
-                    return self.actor.from_net_output(form.mlp.forward(observation)[0])
-                return self.policy.actor(observation)
+        if self.exploration_center == "raw" and self._actor_form is not None:
+            return self._actor_action(observation)
         return self._greedy_scaled_action(observation)
 
     def greedy_action(self, observation: np.ndarray) -> np.ndarray:
