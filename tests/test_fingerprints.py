@@ -87,6 +87,26 @@ REPLAY_CASES: dict[str, tuple[str, dict[str, Any], bool]] = {
     "replay/ia": ("ia", REPLAY, False),
     "replay/ia-gradient-rule": ("ia", {**REPLAY, "actor_rule": "gradient"}, False),
     "replay/cai-var": ("cai-var", REPLAY, False),
+    "replay/adhdp-relu-two-layers": (
+        "adhdp",
+        {**REPLAY, "policy_kwargs": {"net_arch": [32, 32], "activation_fn": th.nn.ReLU}},
+        False,
+    ),
+    "replay/adhdp-linear-actor-clipped-gradient": (
+        "adhdp",
+        {**REPLAY, "policy_kwargs": {"net_arch": [64], "actor_output": "linear"}, "actor_gradient": "clipped"},
+        False,
+    ),
+    "replay/adhdp-linear-actor-straight-through": (
+        "adhdp",
+        {**REPLAY, "policy_kwargs": {"net_arch": [64], "actor_output": "linear"}, "actor_gradient": "straight_through"},
+        False,
+    ),
+    "replay/ia-square-5-points": (
+        "ia",
+        {**REPLAY, "policy_kwargs": {"net_arch": [64], "weight_function": "square", "interpolation_points": 5}},
+        False,
+    ),
 }
 
 
