@@ -99,6 +99,36 @@ def test_both_paths_of_a_thesis_mode_update_learn_the_same_numbers():
             assert th.equal(a, b), (algorithm.__name__, kwargs)
 
 
+def test_both_paths_of_a_replay_mode_update_learn_and_log_the_same_numbers():
+    """Replay mode's closed-form gradients (stored for Adam) against autograd's loss.backward(), same seed:
+    the parameters after learning and the losses the next updates log."""
+    from sb3_contcontrol import ADHDP, InterpolatingActors
+
+    cases = [
+        (ADHDP, {"policy_kwargs": {"net_arch": [16, 8], "activation_fn": th.nn.ReLU}}),
+        (ADHDP, {"actor_gradient": "clipped", "actor_learning_rate": 0.5, "policy_kwargs": LINEAR}),
+        (ADHDP, {"actor_gradient": "straight_through", "actor_learning_rate": 0.5, "policy_kwargs": LINEAR}),
+        (InterpolatingActors, {"policy_kwargs": {"net_arch": [16], "weight_function": "square"}}),
+        (InterpolatingActors, {"actor_rule": "gradient"}),
+    ]
+    for algorithm, kwargs in cases:
+        trained, logged = [], []
+        for closed in (True, False):
+            settings = {**algorithm.presets["replay"], "policy_kwargs": {"net_arch": [16]}, "learning_starts": 50}
+            settings.update(batch_size=24, **kwargs)
+            model = algorithm("MlpPolicy", "ThesisTracking-v0", seed=5, **settings)
+            assert model._actor_form.mlp is not None and model._critic_form.mlp is not None
+            if not closed:
+                model._actor_form.mlp = model._critic_form.mlp = None
+            model.learn(150)
+            model.train(gradient_steps=3, batch_size=24)
+            trained.append(list(model.policy.parameters()))
+            logged.append({key: model.logger.name_to_value[key] for key in ("train/critic_loss", "train/actor_loss")})
+        for a, b in zip(*trained, strict=True):
+            assert th.equal(a, b), (algorithm.__name__, kwargs)
+        assert logged[0] == logged[1], (algorithm.__name__, kwargs)
+
+
 @pytest.mark.parametrize("relative", [False, True])
 @pytest.mark.parametrize("smoothing", [0.0, 0.3])
 @pytest.mark.parametrize("batch, wires, action_dim", [(1, 9, 1), (2, 4, 2), (3, 1, 3)])

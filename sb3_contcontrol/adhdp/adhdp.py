@@ -10,6 +10,7 @@ from stable_baselines3.common.utils import polyak_update
 from torch.nn import functional as F
 
 from sb3_contcontrol.adhdp.policies import ADHDPPolicy, MlpPolicy
+from sb3_contcontrol.common.closed_form import mse_loss_backward, set_gradients
 from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
 from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
 
@@ -104,36 +105,61 @@ class ADHDP(ThesisOffPolicyAlgorithm):
         self.policy.set_training_mode(True)
         self._update_optimizer_learning_rates()
         critic_losses, actor_losses, td_errors, actor_updates = [], [], [], []
+        # Both networks plain MLPs: the gradients come from their closed forms (as in thesis mode,
+        # equal to autograd's bit for bit) and Adam steps with them; otherwise autograd computes them.
+        forms = (self._actor_form, self._critic_form, self._actor_target_form, self._critic_target_form)
+        closed_form = all(form is None or form.mlp is not None for form in forms)
+        # A(s') and Q(s', ·) from the target networks, or the networks themselves without them (tau=None).
+        next_actor_form = self._actor_target_form or self._actor_form
+        next_critic_form = self._critic_target_form or self._critic_form
         for _ in range(gradient_steps):
             self._n_updates += 1
             data = self._sample_replay(batch_size)
             discounts = data.discounts if data.discounts is not None else self.gamma
             with th.no_grad():
-                actor = self.actor_target if self.actor_target is not None else self.actor
-                critic = self.critic_target if self.critic_target is not None else self.critic
-                next_actions = actor(data.next_observations).clamp(-1.0, 1.0)
-                target = data.rewards + (1 - data.dones) * discounts * critic(data.next_observations, next_actions)
-            q_values = self.critic(data.observations, data.actions)
+                if closed_form:
+                    next_output = next_actor_form.mlp.forward(data.next_observations)[0]
+                    next_actions = self.actor.from_net_output(next_output).clamp(-1.0, 1.0)
+                    next_q = next_critic_form.forward(data.next_observations, next_actions)[0]
+                else:
+                    actor = self.actor_target if self.actor_target is not None else self.actor
+                    critic = self.critic_target if self.critic_target is not None else self.critic
+                    next_actions = actor(data.next_observations).clamp(-1.0, 1.0)
+                    next_q = critic(data.next_observations, next_actions)
+                target = data.rewards + (1 - data.dones) * discounts * next_q
             # Critic: descend ½ mean (r + γ Q(s', A(s')) - Q(s, a))².
-            critic_loss = 0.5 * F.mse_loss(q_values, target)
-            self.critic.optimizer.zero_grad()
-            critic_loss.backward()
+            if closed_form:
+                with th.no_grad():
+                    q_values, critic_cache = self._critic_form.forward(data.observations, data.actions)
+                    critic_loss = 0.5 * F.mse_loss(q_values, target)
+                    q_grad = mse_loss_backward(0.5, q_values, target)
+                    set_gradients(self._critic_params, self._critic_form.backward(critic_cache, q_grad)[0])
+            else:
+                q_values = self.critic(data.observations, data.actions)
+                critic_loss = 0.5 * F.mse_loss(q_values, target)
+                self.critic.optimizer.zero_grad()
+                critic_loss.backward()
             self.critic.optimizer.step()
 
             update_actor = self._draw_actor_update()
             if update_actor:
                 # Actor: ascend Q(s, A(s)) (eq. 3.5; Interpolating Actors replaces this by eq. 3.7).
-                # Only the actor's optimizer steps: the critic's parameters are left out of this graph,
-                # so backward() computes no gradient for them (the critic's step above zeroed its own).
-                for param in self._critic_params:
-                    param.requires_grad_(False)
-                try:
-                    actor_loss = self._actor_loss(data.observations)
-                    self.actor.optimizer.zero_grad()
-                    actor_loss.backward()
-                finally:
+                if closed_form:
+                    with th.no_grad():
+                        actor_loss, actor_grads = self._closed_form_actor_loss(data.observations)
+                        set_gradients(self._actor_params, actor_grads)
+                else:
+                    # Only the actor's optimizer steps: the critic's parameters are left out of this graph,
+                    # so backward() computes no gradient for them (the critic's step above zeroed its own).
                     for param in self._critic_params:
-                        param.requires_grad_(True)
+                        param.requires_grad_(False)
+                    try:
+                        actor_loss = self._actor_loss(data.observations)
+                        self.actor.optimizer.zero_grad()
+                        actor_loss.backward()
+                    finally:
+                        for param in self._critic_params:
+                            param.requires_grad_(True)
                 self.actor.optimizer.step()
                 actor_losses.append(actor_loss.item())
             if self.critic_target is not None and self.actor_target is not None:
@@ -179,28 +205,47 @@ class ADHDP(ThesisOffPolicyAlgorithm):
             self.logger.record_mean("train/td_error", float(td_error.mean()))
             self.logger.record_mean("train/actor_update_fraction", float(update_actor))
 
-    def _dq_da(self, observations: th.Tensor, actions: th.Tensor) -> th.Tensor:
-        """∂Q(s, a)/∂a at the given actions, for each sample (the gradient of Σ Q over the batch)."""
+    def _dq_da(
+        self, observations: th.Tensor, actions: th.Tensor, q_grad: th.Tensor | None = None
+    ) -> tuple[th.Tensor, th.Tensor]:
+        """Q(s, a) and ∂/∂a of Σ q_grad ⊙ Q(s, a) at the given actions, for each sample (q_grad: ones
+        when None, i.e. the gradient of Σ Q over the batch)."""
         q_value, cache = self._critic_form.forward(observations, actions)
-        return self._critic_form.backward(cache, th.ones_like(q_value), action_grad=True, params=False)[1]
+        grad = th.ones_like(q_value) if q_grad is None else q_grad
+        return q_value, self._critic_form.backward(cache, grad, action_grad=True, params=False)[1]
 
     def _actor_loss(self, observations: th.Tensor) -> th.Tensor:
         """Replay mode's actor loss (eq. 3.5): ascend Q(s, A(s)); only the actor's optimizer steps."""
         return -self._policy_q(observations).mean()
+
+    def _policy_q_gradients(
+        self, observations: th.Tensor, q_grad: th.Tensor | None = None
+    ) -> tuple[th.Tensor, tuple[th.Tensor, ...]]:
+        """Q(s, A(s)) as the actor climbs it (``_policy_q``) and ∂/∂θ_A of Σ q_grad ⊙ Q(s, A(s)), from the
+        closed forms: ∂Q(s, A(s))/∂A(s) · ∂A(s)/∂θ_A, with A(s) raw, clipped or clipped straight-through."""
+        policy_actions, actor_cache = self._actor_form.forward(observations)
+        if self.actor_gradient == "raw":
+            q_value, dq_da = self._dq_da(observations, policy_actions, q_grad)
+        else:
+            clipped = policy_actions.clamp(-1.0, 1.0)
+            if self.actor_gradient == "clipped":  # ClampBackward: no gradient where A(s) is outside [-1, 1]
+                inside = (policy_actions >= -1.0).logical_and_(policy_actions <= 1.0)
+                q_value, dq_da = self._dq_da(observations, clipped, q_grad)
+                dq_da = th.where(inside, dq_da, 0.0)
+            else:  # straight-through: Q's gradient at clip(A(s)) passed to A(s) unchanged
+                q_value, dq_da = self._dq_da(observations, policy_actions + (clipped - policy_actions), q_grad)
+        return q_value, tuple(self._actor_form.backward(actor_cache, dq_da)[0])
+
+    def _closed_form_actor_loss(self, observations: th.Tensor) -> tuple[th.Tensor, tuple[th.Tensor, ...]]:
+        """Replay mode's actor loss, -mean Q(s, A(s)), and its gradient from the closed forms (MeanBackward
+        and NegBackward give every sample's Q the gradient -1/n)."""
+        q_grad = th.full((observations.shape[0], 1), -1.0) / observations.shape[0]
+        q_value, grads = self._policy_q_gradients(observations, q_grad)
+        return -q_value.mean(), grads
 
     def _actor_directions(self, observations: th.Tensor) -> tuple[th.Tensor, ...]:
         """Thesis mode's actor step direction (eq. 3.5), ∂Q(s, A(s))/∂A(s) · ∂A(s)/∂θ_A, summed over the envs."""
         if self._actor_form.mlp is None or self._critic_form.mlp is None:
             with th.enable_grad():
                 return th.autograd.grad(self._policy_q(observations).sum(), self._actor_params)
-        policy_actions, actor_cache = self._actor_form.forward(observations)
-        if self.actor_gradient == "raw":
-            dq_da = self._dq_da(observations, policy_actions)
-        else:
-            clipped = policy_actions.clamp(-1.0, 1.0)
-            if self.actor_gradient == "clipped":  # ClampBackward: no gradient where A(s) is outside [-1, 1]
-                inside = (policy_actions >= -1.0).logical_and_(policy_actions <= 1.0)
-                dq_da = th.where(inside, self._dq_da(observations, clipped), 0.0)
-            else:  # straight-through: Q's gradient at clip(A(s)) passed to A(s) unchanged
-                dq_da = self._dq_da(observations, policy_actions + (clipped - policy_actions))
-        return tuple(self._actor_form.backward(actor_cache, dq_da)[0])
+        return self._policy_q_gradients(observations)[1]

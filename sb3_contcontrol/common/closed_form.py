@@ -87,6 +87,18 @@ class ClosedFormMLP:
         return grads, grad if input_grad else None
 
 
+def mse_loss_backward(scale: float, prediction: th.Tensor, target: th.Tensor) -> th.Tensor:
+    """The gradient of ``scale * F.mse_loss(prediction, target)`` (mean reduction) with respect to
+    ``prediction``: MulBackward's ``scale`` passed to MseLossBackward's kernel, as autograd computes it."""
+    return _aten.mse_loss_backward(th.tensor(float(scale)), prediction, target, 1)  # 1: Reduction::Mean
+
+
+def set_gradients(params: list[th.Tensor], grads: list[th.Tensor] | tuple[th.Tensor, ...]) -> None:
+    """Store closed-form gradients where ``backward()`` would, for an optimizer's ``step()``."""
+    for param, grad in zip(params, grads, strict=True):
+        param.grad = grad
+
+
 def _plain(model: nn.Module) -> bool:
     hooks = ("_forward_hooks", "_forward_pre_hooks", "_backward_hooks", "_backward_pre_hooks")
     return not any(getattr(module, name, None) for module in model.modules() for name in hooks)

@@ -269,10 +269,17 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         self._create_forms()
 
     def _create_forms(self) -> None:
-        """Thesis mode's forward/backward of the actor and the critic (closed form where there is one)."""
+        """The forward/backward of the actor and the critic (closed form where there is one), and the
+        forward of their target networks in replay mode (None without them)."""
         actor_net = getattr(self.actor, "mu", None)
         self._actor_form = NetworkForm(self.actor, actor_net) if actor_net is not None else None
         self._critic_form = NetworkForm(self.critic, self.critic.value_net)
+        target = self.actor_target
+        self._actor_target_form = (
+            NetworkForm(target, target.mu) if actor_net is not None and target is not None else None
+        )
+        target = self.critic_target
+        self._critic_target_form = NetworkForm(target, target.value_net) if target is not None else None
 
     def _excluded_save_params(self) -> list[str]:
         return [
@@ -287,6 +294,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             "_critic_target_params",
             "_actor_form",
             "_critic_form",
+            "_actor_target_form",
+            "_critic_target_form",
             "_online_transition",
         ]
 

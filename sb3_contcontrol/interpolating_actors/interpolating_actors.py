@@ -126,7 +126,8 @@ class InterpolatingActors(ADHDP):
         if self._log_diagnostics:
             self._record_weights(f_y)
         # ∂Q(s, A(s))/∂f(y_j), through A = Σ_i f(y_i) v_i / Σ_j f(y_j)
-        dq_df = interpolation_backward(f_y, actor.action_values, self._dq_da(observations, actor.interpolate(f_y)))
+        dq_da = self._dq_da(observations, actor.interpolate(f_y))[1]
+        dq_df = interpolation_backward(f_y, actor.action_values, dq_da)
         if self.actor_rule == "gradient":
             direction = dq_df  # eq. 3.6
         else:
@@ -135,6 +136,29 @@ class InterpolatingActors(ADHDP):
             direction = targets / targets.sum(dim=2, keepdim=True) - f_y
         grad_y = weight_function_backward(y, f_y, direction, actor.weight_function)
         return tuple(self._actor_form.backward(actor_cache, grad_y.reshape(y.shape[0], -1))[0])
+
+    def _closed_form_actor_loss(self, observations: th.Tensor) -> tuple[th.Tensor, tuple[th.Tensor, ...]]:
+        """Replay mode's actor loss (``_actor_loss``) and its gradient, from the closed forms, with the
+        kernels autograd's backward functions use (MeanBackward's 1/n, PowBackward's 2x, ExpBackward, ...)."""
+        y, actor_cache = self._actor_form.forward(observations)
+        actor, n = self.actor, observations.shape[0]
+        y = y.view(-1, actor.action_dim, actor.interpolation_points)
+        f_y = actor.f(y)
+        if self._log_diagnostics:
+            self._record_weights(f_y)
+        if self.actor_rule == "gradient":  # eq. 3.6: -mean Q(s, A(s)) through the normalisation
+            q_value, dq_da = self._dq_da(observations, actor.interpolate(f_y), th.full((n, 1), -1.0) / n)
+            loss, grad_f = -q_value.mean(), interpolation_backward(f_y, actor.action_values, dq_da)
+        else:  # eq. 3.7: ½ mean Σ_j (f(y_j) - target_scaled_j)²
+            dq_df = interpolation_backward(
+                f_y, actor.action_values, self._dq_da(observations, actor.interpolate(f_y))[1]
+            )
+            targets = (f_y + dq_df).clamp_min(self.min_target)
+            error = f_y - targets / targets.sum(dim=2, keepdim=True)
+            loss = 0.5 * (error**2).sum(dim=(1, 2)).mean()
+            grad_f = (th.tensor(0.5) / n) * (2.0 * error)
+        grad_y = weight_function_backward(y, f_y, grad_f, actor.weight_function)
+        return loss, tuple(self._actor_form.backward(actor_cache, grad_y.reshape(n, -1))[0])
 
 
 def interpolation_backward(f_y: th.Tensor, values: th.Tensor, grad: th.Tensor) -> th.Tensor:
