@@ -102,9 +102,11 @@ def test_both_paths_of_a_thesis_mode_update_learn_the_same_numbers():
 def test_both_paths_of_a_replay_mode_update_learn_and_log_the_same_numbers():
     """Replay mode's closed-form gradients (stored for Adam) against autograd's loss.backward(), same seed:
     the parameters after learning and the losses the next updates log."""
-    from sb3_contcontrol import ADHDP, InterpolatingActors
+    from sb3_contcontrol import ADHDP, CAI, InterpolatingActors
 
     cases = [
+        (CAI, {}),
+        (CAI, {"variance": True, "policy_kwargs": {"net_arch": [16, 8], "activation_fn": th.nn.ReLU}}),
         (ADHDP, {"policy_kwargs": {"net_arch": [16, 8], "activation_fn": th.nn.ReLU}}),
         (ADHDP, {"actor_gradient": "clipped", "actor_learning_rate": 0.5, "policy_kwargs": LINEAR}),
         (ADHDP, {"actor_gradient": "straight_through", "actor_learning_rate": 0.5, "policy_kwargs": LINEAR}),

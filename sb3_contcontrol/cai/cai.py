@@ -11,6 +11,7 @@ from stable_baselines3.common.utils import polyak_update
 from torch.nn import functional as F
 
 from sb3_contcontrol.cai.policies import CAIPolicy, MlpPolicy
+from sb3_contcontrol.common.closed_form import mse_loss_backward, set_gradients
 from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
 from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
 
@@ -99,30 +100,50 @@ class CAI(ThesisOffPolicyAlgorithm):
         self.policy.set_training_mode(True)
         self._update_optimizer_learning_rates()
         critic_losses, actor_losses, td_errors, updated_fractions = [], [], [], []
+        # Plain MLPs: the gradients come from their closed forms (as in thesis mode, equal to autograd's
+        # bit for bit) and Adam steps with them; otherwise autograd computes them.
+        forms = (self._actor_form, self._critic_form, self._critic_target_form)
+        closed_form = all(form is None or form.mlp is not None for form in forms)
+        bootstrap_form = self._critic_target_form or self._critic_form
         for _ in range(gradient_steps):
             self._n_updates += 1
             data = self._sample_replay(batch_size)
             discounts = data.discounts if data.discounts is not None else self.gamma
             with th.no_grad():
-                bootstrap = self.critic_target if self.critic_target is not None else self.critic
-                target = data.rewards + (1 - data.dones) * discounts * bootstrap(data.next_observations)
-            values = self.critic(data.observations)
-            td_error = (target - values).detach()
+                if closed_form:
+                    next_values = bootstrap_form.forward(data.next_observations)[0]
+                else:
+                    bootstrap = self.critic_target if self.critic_target is not None else self.critic
+                    next_values = bootstrap(data.next_observations)
+                target = data.rewards + (1 - data.dones) * discounts * next_values
             # Critic: the minibatch form of TD(0) (eq. 3.4): descend ½ mean (target - V(s))².
-            critic_loss = 0.5 * F.mse_loss(values, target)
-            self.critic.optimizer.zero_grad()
-            critic_loss.backward()
+            if closed_form:
+                with th.no_grad():
+                    values, critic_cache = self._critic_form.forward(data.observations)
+                    critic_loss = 0.5 * F.mse_loss(values, target)
+                    value_grad = mse_loss_backward(0.5, values, target)
+                    set_gradients(self._critic_params, self._critic_form.backward(critic_cache, value_grad)[0])
+            else:
+                values = self.critic(data.observations)
+                critic_loss = 0.5 * F.mse_loss(values, target)
+                self.critic.optimizer.zero_grad()
+                critic_loss.backward()
+            td_error = (target - values).detach()
             self.critic.optimizer.step()
 
-            # Actor: squared error to the taken actions, only where δ > 0 (weighted by ⌈δ/√var⌉ with variance).
+            # Actor: descend ½ mean w |A(s) - a|², w = [δ > 0] (⌈δ/√var⌉ where δ > 0 with variance).
             counts = self._actor_update_counts(td_error.numpy(force=True).ravel())
             update_actor = bool(counts.any()) and self._draw_actor_update()
             if update_actor:
                 weights = th.as_tensor(counts, device=self.device).view(-1, 1)
-                squared_error = (self.actor(data.observations) - data.actions).square().sum(dim=1, keepdim=True)
-                actor_loss = 0.5 * (weights * squared_error).mean()
-                self.actor.optimizer.zero_grad()
-                actor_loss.backward()
+                if closed_form:
+                    with th.no_grad():
+                        actor_loss = self._closed_form_actor_step(data.observations, data.actions, weights)
+                else:
+                    squared_error = (self.actor(data.observations) - data.actions).square().sum(dim=1, keepdim=True)
+                    actor_loss = 0.5 * (weights * squared_error).mean()
+                    self.actor.optimizer.zero_grad()
+                    actor_loss.backward()
                 self.actor.optimizer.step()
                 actor_losses.append(actor_loss.item())
             if self.critic_target is not None:
@@ -138,6 +159,17 @@ class CAI(ThesisOffPolicyAlgorithm):
             self.logger.record("train/actor_loss", np.mean(actor_losses))
         if td_errors:
             self._record_td_statistics(float(np.mean(td_errors)), float(np.mean(updated_fractions)))
+
+    def _closed_form_actor_step(self, observations: th.Tensor, actions: th.Tensor, weights: th.Tensor) -> th.Tensor:
+        """Replay mode's actor loss, ½ mean w |A(s) - a|², returned; its gradient, from the actor's closed
+        form with autograd's kernels (MeanBackward's 0.5/n, MulBackward's w, PowBackward's 2x), stored for
+        the actor's optimizer."""
+        policy_actions, actor_cache = self._actor_form.forward(observations)
+        error = policy_actions - actions
+        actor_loss = 0.5 * (weights * error.square().sum(dim=1, keepdim=True)).mean()
+        grad = ((th.tensor(0.5) / observations.shape[0]) * weights).expand_as(error) * (2.0 * error)
+        set_gradients(self._actor_params, self._actor_form.backward(actor_cache, grad)[0])
+        return actor_loss
 
     @th.no_grad()
     def _train_online(self) -> None:
