@@ -225,3 +225,37 @@ def test_validation_trains_the_top_trials_on_other_tuning_seeds_and_apply_follow
     tune.apply_best("thesis", "cai", "ThesisTracking-v0", 24, file)
     rate = load_entry(file, "ThesisTracking-v0")["learning_rate"]  # a float, also when small (1.0e-05)
     assert rate == (0.02 if chosen == 0 else 1e-05) and "Chosen by validation" in file.read_text()
+
+
+def test_targets_count_only_the_shipped_settings_and_judge_each_task():
+    from benchmarks import targets
+
+    task, method = "ThesisCartPole-v0", "CAI"
+
+    def record(seed, score, solved, **changes):
+        *_, overrides, settings = learning.planned_key(method, task, seed, targets.STEPS, "thesis", None)
+        settings = {**json.loads(settings), **changes}
+        identity = {"method": method, "task": task, "seed": seed, "steps": targets.STEPS, "mode": "thesis"}
+        return {
+            **identity,
+            "overrides": json.loads(overrides),
+            "settings": settings,
+            "final_score": score,
+            "solved": solved,
+        }
+
+    runs = [record(seed, 1000.0, True) for seed in range(9)] + [record(9, 20.0, False)]
+    stale = [record(seed, 5.0, False, gamma=0.5) for seed in range(10)]  # settings since replaced
+    found = targets.shipped_runs(runs + stale, method, task)
+    assert [r["seed"] for r in found] == list(range(10)) and all(r["final_score"] != 5.0 for r in found)
+    refs = {"random": 31.6}
+    assert targets.verdict(method, task, found, refs)[1:] == ("1/10", "9/10", "met")
+    found[0]["solved"] = False  # 8 of 10 solved: CAI's target is 9
+    assert targets.verdict(method, task, found, refs)[3] == "not met"
+    assert targets.verdict("IA", task, found, refs)[3] == "met"  # the other variants need 5
+    found[1]["final_score"] = 10.0  # a second seed worse than random
+    assert targets.verdict("IA", task, found, refs)[3] == "not met"
+    tracking = [{**r, "task": "ThesisTracking-v0", "final_score": -0.3} for r in found]
+    assert targets.verdict("CAI", "ThesisTracking-v0", tracking, {"random": -4.9})[3] == "not met"
+    assert targets.verdict("CAI-var", "ThesisTracking-v0", tracking, {"random": -4.9})[3] == "met"
+    assert targets._same_value("lin_0.006670") == targets._same_value("lin_0.00667")
