@@ -32,6 +32,7 @@ STUDIES = Path(__file__).parent / "studies"
 THESIS_ALGOS = ("wf", "adhdp", "adhdp-delayed", "ia", "ia-delayed", "cai", "cai-var")
 THESIS_TASKS = ("ThesisTracking-v0", "ThesisTrackingObstacle-v0", "ThesisCartPole-v0")
 TUNING_SEED = 100
+SHIPPED = "shipped"  # validation's name for the file's entry run as it is
 
 
 def journal(mode: str, algo: str, task: str) -> Path:
@@ -176,13 +177,13 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
     best = study.best_trial
     validation = study.user_attrs.get("validation")
     if validation is not None:
-        best = study.trials[validation["chosen"]]
+        best = None if validation["chosen"] == SHIPPED else study.trials[int(validation["chosen"])]
     file = file or config_file(algo, mode)
     lines = file.read_text().splitlines()
     start = lines.index(f"{task}:")
     end = next((i for i in range(start + 1, len(lines)) if not lines[i].strip()), len(lines))
     marks = ("  # Tuned", "  # Study", "  # best of", "  # trial", "  # (trial", "  # Command", "  # Chosen")
-    marks += ("  # (the top",)
+    marks += ("  # (the top", "  # its search space")
     body = [line for line in lines[start + 1 : end] if not line.startswith(marks)]
     shown = f"benchmarks/studies/{mode}/{algo}__{task}.log"
     command = f"python -m benchmarks.tune --mode {mode} --algos {algo} --tasks {task} --trials {trials}"
@@ -195,7 +196,14 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
         ]
     else:
         chosen_by = []
-    if "shipped" in best.user_attrs:
+    if best is None:  # the file's entry, outside the search space, validated best
+        mark = [
+            f"  # Study {study.study_name} ({shown}), {len(study.trials)} trials: these settings (outside",
+            "  # its search space) validated better than its top trials; kept as they are.",
+            *chosen_by,
+            f"  # Command: {command}",
+        ]
+    elif "shipped" in best.user_attrs:
         mark = [
             f"  # Study {study.study_name} ({shown}): its chosen trial of {len(study.trials)}",
             f"  # (trial {best.number}) is these settings, queued first; kept as they are.",
@@ -227,20 +235,25 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
     tmp = file.with_suffix(".tmp")
     tmp.write_text(text)
     tmp.replace(file)  # atomic: the file is never half-written
+    if best is None:
+        return f"{file}: {task} kept (its settings validated best)"
     kept = " (the shipped settings)" if "shipped" in best.user_attrs else ""
     return f"{file}: {task} <- trial {best.number} ({best.value:.1f}){kept}"
 
 
 def validate(
     mode: str, algo: str, task: str, top: int, seeds: list[int], steps: int, jobs: int = 1
-) -> tuple[int, dict[int, float]]:
+) -> tuple[int | str, dict[int | str, float]]:
     """Train the study's ``top`` best trials (and the queued shipped settings) again on other tuning
     seeds, ``benchmarks.learning``'s protocol (10 greedy episodes), and choose the trial with the best
     mean final score: one tuning seed per trial favours the lucky trial (README). The runs are kept in
     ``benchmarks/studies/MODE/ALGO__TASK.validation.jsonl`` (a finished run is not run again) and the
     choice in the study's user attribute ``validation``, which :func:`apply_best` then follows.
 
-    :return: the chosen trial's number and each candidate's mean score
+    When the search space cannot express the file's entry (no trial was queued for it), the entry
+    runs as it is, as candidate ``"shipped"``: a study never replaces settings that validate better.
+
+    :return: the chosen trial's number (or ``"shipped"``) and each candidate's mean score
     """
     import optuna
 
@@ -258,6 +271,8 @@ def validate(
     complete = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
     candidates = sorted(complete, key=lambda t: t.value, reverse=True)[:top]
     candidates += [t for t in complete if "shipped" in t.user_attrs and t not in candidates]
+    # The file's entry competes too: queued as a trial when the search space expresses it, else run as it is.
+    entry_as_is = not any("shipped" in t.user_attrs for t in complete)
     out = path.with_suffix(".validation.jsonl")
     done = {learning.key(record) for record in learning.load(out)}
     plan = []
@@ -266,6 +281,12 @@ def validate(
         for seed in seeds:
             if learning.planned_key(method, task, seed, steps, mode, overrides) not in done:
                 plan.append((trial.number, overrides, seed))
+    if entry_as_is:
+        plan += [
+            (SHIPPED, None, seed)
+            for seed in seeds
+            if learning.planned_key(method, task, seed, steps, mode, None) not in done
+        ]
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         futures = {
             pool.submit(learning.run_one, method, task, seed, steps, 10, overrides, mode): number
@@ -274,10 +295,14 @@ def validate(
         for future in as_completed(futures):
             learning.append(out, {**future.result(), "trial": futures[future]})
     records = [record for record in learning.load(out) if record.get("steps") == steps]
-    means = {
+    means: dict[int | str, float] = {
         trial.number: float(np.mean([r["final_score"] for r in records if r["trial"] == trial.number]))
         for trial in candidates
     }
+    if entry_as_is:  # its runs of the file's current entry (an entry since replaced does not count)
+        current = {learning.planned_key(method, task, seed, steps, mode, None) for seed in seeds}
+        scores = [r["final_score"] for r in records if r["trial"] == SHIPPED and learning.key(r) in current]
+        means[SHIPPED] = float(np.mean(scores))
     chosen = max(means, key=lambda number: means[number])
     study.set_user_attr("validation", {"top": top, "seeds": seeds, "steps": steps, "means": means, "chosen": chosen})
     return chosen, means

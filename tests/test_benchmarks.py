@@ -215,16 +215,28 @@ def test_validation_trains_the_top_trials_on_other_tuning_seeds_and_apply_follow
         study.tell(trial, value)
     with pytest.raises(ValueError, match="tuning seeds"):
         tune.validate("thesis", "cai", "ThesisTracking-v0", top=2, seeds=[5], steps=200)
+    # No trial holds the file's entry (the space cannot express it): it runs as it is, as "shipped".
     chosen, means = tune.validate("thesis", "cai", "ThesisTracking-v0", top=2, seeds=[101], steps=200)
-    assert set(means) == {0, 1} and chosen == max(means, key=means.get)
-    records = [json.loads(line) for line in path.with_suffix(".validation.jsonl").read_text().splitlines()]
-    assert sorted((r["trial"], r["seed"]) for r in records) == [(0, 101), (1, 101)]
+    assert set(means) == {0, 1, "shipped"} and chosen == max(means, key=means.get)
+    out = path.with_suffix(".validation.jsonl")
+    records = [json.loads(line) for line in out.read_text().splitlines()]
+    assert sorted((str(r["trial"]), r["seed"]) for r in records) == [("0", 101), ("1", 101), ("shipped", 101)]
     assert tune.validate("thesis", "cai", "ThesisTracking-v0", top=2, seeds=[101], steps=200) == (chosen, means)
-    file = tmp_path / "cai.yml"
-    shutil.copy(config_file("cai"), file)
-    tune.apply_best("thesis", "cai", "ThesisTracking-v0", 24, file)
-    rate = load_entry(file, "ThesisTracking-v0")["learning_rate"]  # a float, also when small (1.0e-05)
-    assert rate == (0.02 if chosen == 0 else 1e-05) and "Chosen by validation" in file.read_text()
+    shipped_rate = load_entry(config_file("cai"), "ThesisTracking-v0")["learning_rate"]
+
+    def validate_with(scores):  # the runs on file, their scores replaced: no run is redone
+        lines = [json.dumps({**r, "final_score": scores[r["trial"]]}) for r in records]
+        out.write_text("\n".join(lines) + "\n")
+        file = tmp_path / "cai.yml"
+        shutil.copy(config_file("cai"), file)
+        result = tune.validate("thesis", "cai", "ThesisTracking-v0", top=2, seeds=[101], steps=200)
+        tune.apply_best("thesis", "cai", "ThesisTracking-v0", 24, file)
+        return result[0], load_entry(file, "ThesisTracking-v0")["learning_rate"], file.read_text()
+
+    chosen, rate, text = validate_with({0: -3.0, 1: -2.0, "shipped": -4.0})
+    assert chosen == 1 and rate == 1e-05 and "Chosen by validation" in text  # a float, also when small (1.0e-05)
+    chosen, rate, text = validate_with({0: -3.0, 1: -2.0, "shipped": -1.0})
+    assert chosen == "shipped" and rate == shipped_rate and "validated better than its top trials" in text
 
 
 def test_targets_count_only_the_shipped_settings_and_judge_each_task():
