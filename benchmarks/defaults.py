@@ -7,9 +7,16 @@ budget of ``learn()`` (100,000 steps) and the task's default (failure) reward. E
 policy is scored on the 10 evaluation episodes of ``benchmarks.scoring`` (balanced steps); the
 runs go to ``--out`` one JSON line each (with the commit they ran at) and a finished run is
 not run again: after changing a default, give a new ``--out``.
+
+A candidate for a new default is tried with ``--set key=json`` (constructor keywords, e.g.
+``--set actor_rule='"gradient"'``), on tuning seeds (``--first-seed 100``), before the default
+changes; its runs carry their ``overrides``, and the table shows the defaults only:
+
+    python -m benchmarks.defaults --classes InterpolatingActors --set actor_rule='"gradient"' --first-seed 100 --seeds 2
 """
 
 import argparse
+import json
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -31,7 +38,7 @@ def commit() -> str:
     return result.stdout.strip() or "unknown"
 
 
-def run(name: str, seed: int) -> dict:
+def run(name: str, seed: int, overrides: dict | None = None) -> dict:
     import torch as th
 
     import sb3_contcontrol
@@ -39,13 +46,14 @@ def run(name: str, seed: int) -> dict:
 
     th.set_num_threads(1)
     start = time.perf_counter()
-    model = getattr(sb3_contcontrol, name)("MlpPolicy", TASK, seed=seed)
+    model = getattr(sb3_contcontrol, name)("MlpPolicy", TASK, seed=seed, **(overrides or {}))
     model.learn()
     scores = evaluate(model, TASK, n_episodes=10)
     return {
         "class": name,
         "task": TASK,
         "seed": seed,
+        "overrides": overrides or {},
         "steps": model.num_timesteps,
         "commit": commit(),
         "final_scores": scores.tolist(),
@@ -54,10 +62,19 @@ def run(name: str, seed: int) -> dict:
     }
 
 
+def plan(records: list[dict], classes: list[str], seeds: range, overrides: dict) -> list[tuple[str, int]]:
+    """The (class, seed) runs not yet on file with these overrides."""
+    shown = json.dumps(overrides, sort_keys=True)
+    done = {(r["class"], r["seed"], json.dumps(r.get("overrides", {}), sort_keys=True)) for r in records}
+    return [(name, seed) for name in classes for seed in seeds if (name, seed, shown) not in done]
+
+
 def table(records: list[dict]) -> str:
+    """The defaults' scores per class: evaluation seeds (below 100) and no overrides only."""
     lines = ["| class | seeds | median | mean ± std | per seed |", "| --- | --- | --- | --- | --- |"]
     for name in CLASSES:
-        runs = sorted((r for r in records if r["class"] == name), key=lambda r: r["seed"])
+        runs = [r for r in records if r["class"] == name and not r.get("overrides") and r["seed"] < 100]
+        runs.sort(key=lambda r: r["seed"])
         if runs:
             scores = np.array([r["final_score"] for r in runs])
             per_seed = ", ".join(f"{s:.0f}" for s in scores)
@@ -71,19 +88,26 @@ def table(records: list[dict]) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--classes", nargs="+", default=list(CLASSES), choices=CLASSES)
-    parser.add_argument("--seeds", type=int, default=5, help="seeds 0 .. N-1")
+    parser.add_argument("--seeds", type=int, default=5, help="seeds FIRST .. FIRST + N - 1")
+    parser.add_argument("--first-seed", type=int, default=0)
+    parser.add_argument("--set", nargs="*", default=[], help="a candidate default, as key=json")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--out", type=Path, default=RESULTS / "defaults-cartpole.jsonl")
     args = parser.parse_args()
 
-    done = {(r["class"], r["seed"]) for r in load(args.out)}
-    todo = [(name, seed) for name in args.classes for seed in range(args.seeds) if (name, seed) not in done]
+    overrides = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.set}
+    shown = json.dumps(overrides, sort_keys=True)
+    todo = plan(load(args.out), args.classes, range(args.first_seed, args.first_seed + args.seeds), overrides)
     print(f"{len(todo)} runs to do", flush=True)
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        for future in as_completed([pool.submit(run, name, seed) for name, seed in todo]):
+        for future in as_completed([pool.submit(run, name, seed, overrides) for name, seed in todo]):
             record = future.result()
             append(args.out, record)
-            print(f"{record['class']} seed {record['seed']}: {record['final_score']:.0f}, {record['seconds']:.0f} s")
+            print(
+                f"{record['class']} {shown} seed {record['seed']}: {record['final_score']:.0f}, "
+                f"{record['seconds']:.0f} s",
+                flush=True,
+            )
     print(table(load(args.out)))
 
 

@@ -271,3 +271,18 @@ def test_targets_count_only_the_shipped_settings_and_judge_each_task():
     assert targets.verdict("CAI", "ThesisTracking-v0", tracking, {"random": -4.9})[3] == "not met"
     assert targets.verdict("CAI-var", "ThesisTracking-v0", tracking, {"random": -4.9})[3] == "met"
     assert targets._same_value("lin_0.006670") == targets._same_value("lin_0.00667")
+
+
+def test_defaults_plans_each_candidate_apart_and_tables_only_the_defaults():
+    from benchmarks import defaults
+
+    def record(name, seed, score, overrides=None):
+        return {"class": name, "seed": seed, "final_score": score, "overrides": overrides or {}}
+
+    records = [record("CAI", 0, 1000.0), record("CAI", 1, 200.0), record("CAI", 100, 5.0, {"gamma": 0.9})]
+    assert defaults.plan(records, ["CAI"], range(3), {}) == [("CAI", 2)]
+    assert defaults.plan(records, ["CAI"], range(100, 102), {"gamma": 0.9}) == [("CAI", 101)]
+    assert defaults.plan(records, ["CAI"], range(100, 101), {"gamma": 0.8}) == [("CAI", 100)]
+    records.append(record("CAI", 100, 7.0))  # a tuning seed without overrides: not a default's evaluation
+    row = next(line for line in defaults.table(records).splitlines() if line.startswith("| CAI"))
+    assert row == "| CAI | 2 | 600 | 600 ± 400 | 1000, 200 |"
