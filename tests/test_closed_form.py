@@ -83,7 +83,10 @@ def test_both_paths_of_a_thesis_mode_update_learn_the_same_numbers():
         # A linear actor with a large β steps outside [-1, 1], where the three actor gradients differ.
         (ADHDP, {"actor_gradient": "clipped", "actor_learning_rate": 0.5, "policy_kwargs": LINEAR}),
         (ADHDP, {"actor_gradient": "straight_through", "actor_learning_rate": 0.5, "policy_kwargs": LINEAR}),
-        (InterpolatingActors, {"policy_kwargs": {"net_arch": [16, 8], "weight_function": "square"}}),
+        (
+            InterpolatingActors,
+            {"actor_rule": "normalized", "policy_kwargs": {"net_arch": [16, 8], "weight_function": "square"}},
+        ),
         (InterpolatingActors, {"actor_rule": "gradient"}),
     ]
     for algorithm, kwargs in cases:
@@ -110,7 +113,10 @@ def test_both_paths_of_a_replay_mode_update_learn_and_log_the_same_numbers():
         (ADHDP, {"policy_kwargs": {"net_arch": [16, 8], "activation_fn": th.nn.ReLU}}),
         (ADHDP, {"actor_gradient": "clipped", "actor_learning_rate": 0.5, "policy_kwargs": LINEAR}),
         (ADHDP, {"actor_gradient": "straight_through", "actor_learning_rate": 0.5, "policy_kwargs": LINEAR}),
-        (InterpolatingActors, {"policy_kwargs": {"net_arch": [16], "weight_function": "square"}}),
+        (
+            InterpolatingActors,
+            {"actor_rule": "normalized", "policy_kwargs": {"net_arch": [16], "weight_function": "square"}},
+        ),
         (InterpolatingActors, {"actor_rule": "gradient"}),
     ]
     for algorithm, kwargs in cases:

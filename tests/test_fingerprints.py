@@ -33,8 +33,11 @@ VARIANTS: dict[str, tuple[type, dict[str, Any]]] = {
     "wf": (WireFitting, {"learning_rate": 1e-3}),  # its preset's 0.01 runs away on this task (README)
     "adhdp": (ADHDP, {}),
     "adhdp-delayed": (ADHDP, {"actor_update_probability": DelayedActorUpdates()}),
-    "ia": (InterpolatingActors, {}),
-    "ia-delayed": (InterpolatingActors, {"actor_update_probability": DelayedActorUpdates()}),
+    "ia": (InterpolatingActors, {"actor_rule": "normalized"}),  # eq. 3.7, recorded when it was the default
+    "ia-delayed": (
+        InterpolatingActors,
+        {"actor_rule": "normalized", "actor_update_probability": DelayedActorUpdates()},
+    ),
     "cai": (CAI, {}),
     "cai-var": (CAI, {"variance": True}),
 }

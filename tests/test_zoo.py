@@ -318,3 +318,13 @@ def test_register_is_idempotent_and_adds_to_the_zoos_tables():
     assert all(ALGOS[name] is ALGORITHMS[name] for name in THESIS_ALGOS)
     assert set(THESIS_ALGOS) <= set(hyperparams_opt.HYPERPARAMS_SAMPLER) & set(hyperparams_opt.HYPERPARAMS_CONVERTER)
     assert "td3" in ALGOS and Path(config_file("td3")).parent.name == "baselines"
+
+
+@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("algo", ["ia", "ia-delayed"])
+def test_every_interpolating_actors_entry_names_its_actor_rule(algo, mode):
+    """The class's default rule (eq. 3.6) is not the thesis's (eq. 3.7): a shipped entry says which it uses,
+    so that a change of the default cannot change what a tuned or measured file learns."""
+    for task, entry in load_yaml(config_file(algo, mode)).items():
+        assert entry.get("actor_rule") in ("normalized", "gradient"), (algo, mode, task)
+    assert InterpolatingActors("MlpPolicy", "ThesisTracking-v0").actor_rule == "gradient"

@@ -21,11 +21,16 @@ class InterpolatingActors(ADHDP):
     H. van Hasselt, "Reinforcement Learning using Continuous Actions", Utrecht 2005, 3.4.3.
 
     - critic: descend ½ (r + γ (1 - done) Q(s', A(s')) - Q(s, a))² (as ADHDP)
-    - actor, ``actor_rule="normalized"`` (eq. 3.7, the default): with
+    - actor, ``actor_rule="normalized"`` (eq. 3.7, the thesis's rule): with
       target_j = f(y_j) + ∂Q(s, A(s))/∂f(y_j) (clamped at ``min_target`` > 0) and
       target_scaled_j = target_j / Σ_k target_k,
       θ_A ← θ_A + β Σ_j (target_scaled_j - f(y_j)) f'(y_j) ∂y_j/∂θ_A, which pulls Σ_j f(y_j) toward 1
-    - actor, ``actor_rule="gradient"`` (eq. 3.6): gradient ascent on Q(s, A(s)) through the normalisation
+    - actor, ``actor_rule="gradient"`` (eq. 3.6, the default): gradient ascent on Q(s, A(s)) through the
+      normalisation. It is the default because it learns where eq. 3.7 does not: with every other default on
+      the cart pole's failure signal, eq. 3.7's targets f(y_j) + ∂Q/∂f(y_j) hardly differ from f(y_j) when the
+      values do, the pull of Σ_j f(y_j) toward 1 dominates Adam's normalised step, and the actor stays near
+      its first, central action (128 balanced steps against 1000 with eq. 3.6; README, "The plain
+      constructor"); the thesis-mode studies chose eq. 3.6 on both tracking tasks too.
 
     The number of points per dimension and f are the policy's:
     ``policy_kwargs=dict(interpolation_points=3, weight_function="exp")``. The delayed version:
@@ -37,7 +42,7 @@ class InterpolatingActors(ADHDP):
     :param learning_rate: the critic's learning rate α
     :param actor_learning_rate: the actor's learning rate β (None: the same as α)
     :param online: thesis mode (one SGD update per step, no replay, no target network) or replay mode
-    :param actor_rule: ``"normalized"`` (eq. 3.7) or ``"gradient"`` (eq. 3.6)
+    :param actor_rule: ``"gradient"`` (eq. 3.6) or the thesis's ``"normalized"`` (eq. 3.7)
     :param min_target: the floor of the unscaled targets f(y_j) + ∂Q/∂f(y_j) of eq. 3.7 (> 0), so they stay positive
     :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``buffer_size``, ``batch_size``,
         ``tau``, ``gamma``, ``exploration``, ``actor_update_probability``, ``tensorboard_log``, ``seed``, ...)
@@ -55,7 +60,7 @@ class InterpolatingActors(ADHDP):
         learning_rate: float | Schedule = 1e-3,
         actor_learning_rate: float | Schedule | None = None,
         online: bool = False,
-        actor_rule: str = "normalized",
+        actor_rule: str = "gradient",
         min_target: float = 1e-6,
         **kwargs: Any,
     ) -> None:

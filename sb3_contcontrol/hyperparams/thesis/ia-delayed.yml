@@ -3,6 +3,7 @@
 
 ThesisTracking-v0:
   policy: MlpPolicy
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
@@ -16,6 +17,7 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
@@ -32,6 +34,7 @@ ThesisCartPole-v0:
   # (trial 0) is these settings, queued first; kept as they are.
   # Command: python -m benchmarks.tune --mode thesis --algos ia-delayed --tasks ThesisCartPole-v0 --trials 24
   policy: MlpPolicy
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
@@ -47,6 +50,7 @@ ThesisCartPole-v0:
 
 Pendulum-v1:
   policy: MlpPolicy
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
@@ -60,6 +64,7 @@ Pendulum-v1:
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0

@@ -3,6 +3,7 @@
 
 ThesisTracking-v0:
   policy: MlpPolicy
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
   online: true
   learning_starts: 0
   tau: null
@@ -15,6 +16,7 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
   online: true
   learning_starts: 0
   tau: null
@@ -27,6 +29,7 @@ ThesisTrackingObstacle-v0:
 
 ThesisCartPole-v0:
   policy: MlpPolicy
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
   online: true
   learning_starts: 0
   tau: null
@@ -41,6 +44,7 @@ ThesisCartPole-v0:
 
 Pendulum-v1:
   policy: MlpPolicy
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
   online: true
   learning_starts: 0
   tau: null
@@ -53,6 +57,7 @@ Pendulum-v1:
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
   online: true
   learning_starts: 0
   tau: null
