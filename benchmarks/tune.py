@@ -18,6 +18,7 @@ marked with the study (``apply_best``).
 
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
@@ -196,6 +197,9 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
         ]
     else:
         chosen_by = []
+    # The queued shipped trial is "kept" only while the file still holds it: an entry written since
+    # (an earlier apply) is replaced by the trial's values like any other chosen trial's.
+    still_shipped = best is not None and "shipped" in best.user_attrs and _holds(file, task, algo, mode, best.params)
     if best is None:  # the file's entry, outside the search space, validated best
         mark = [
             f"  # Study {study.study_name} ({shown}), {len(study.trials)} trials: these settings (outside",
@@ -203,7 +207,7 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
             *chosen_by,
             f"  # Command: {command}",
         ]
-    elif "shipped" in best.user_attrs:
+    elif still_shipped:
         mark = [
             f"  # Study {study.study_name} ({shown}): its chosen trial of {len(study.trials)}",
             f"  # (trial {best.number}) is these settings, queued first; kept as they are.",
@@ -211,9 +215,10 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
             f"  # Command: {command}",
         ]
     else:
+        first = " (the file's settings when the study began)" if "shipped" in best.user_attrs else ""
         mark = [
             f"  # Tuned: study {study.study_name} ({shown}),",
-            f"  # trial {best.number} of {len(study.trials)}, tuning seed 100, values to 4 digits.",
+            f"  # trial {best.number}{first} of {len(study.trials)}, tuning seed 100, values to 4 digits.",
             *chosen_by,
             f"  # Command: {command}",
         ]
@@ -237,8 +242,28 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
     tmp.replace(file)  # atomic: the file is never half-written
     if best is None:
         return f"{file}: {task} kept (its settings validated best)"
-    kept = " (the shipped settings)" if "shipped" in best.user_attrs else ""
+    kept = " (the shipped settings, kept)" if still_shipped else ""
     return f"{file}: {task} <- trial {best.number} ({best.value:.1f}){kept}"
+
+
+def _holds(file: Path, task: str, algo: str, mode: str, params: dict[str, Any]) -> bool:
+    """Whether the file's entry is these trial values (read back through the sampler's inverse)."""
+    from sb3_contcontrol.zoo.config import load_entry
+    from sb3_contcontrol.zoo.hyperparams_opt import shipped_params
+
+    try:
+        current = shipped_params(load_entry(file, task), algo, online=mode == "thesis")
+    except ValueError:  # the entry is outside the search space: not the trial's
+        return False
+    if set(current) != set(params):
+        return False
+    for name, value in params.items():
+        if isinstance(value, float) and isinstance(current[name], (int, float)):
+            if not math.isclose(value, current[name], rel_tol=1e-3):
+                return False
+        elif current[name] != value:
+            return False
+    return True
 
 
 def validate(

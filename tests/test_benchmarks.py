@@ -155,6 +155,7 @@ def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monke
     from benchmarks import tune
     from sb3_contcontrol.zoo import build_model
     from sb3_contcontrol.zoo.config import config_file, load_entry
+    from sb3_contcontrol.zoo.hyperparams_opt import sampler
 
     monkeypatch.setattr(tune, "STUDIES", tmp_path / "studies")
     path = tune.journal("thesis", "cai", "ThesisCartPole-v0")
@@ -163,22 +164,13 @@ def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monke
     storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
     study = optuna.load_study(study_name="thesis__cai__ThesisCartPole-v0", storage=storage)
     shipped = study.ask()
+    sampler("cai")(shipped, 1, 1, {})  # the queued values, through the sampler's names
     study.tell(shipped, 500.0)
     tuned = {"learning_rate": 0.0123456, "lr_schedule": "linear", "actor_rate_ratio": 0.5, "one_minus_gamma": 0.02,
              "exploration_std": 0.2, "net_arch": "128", "reward_scale": 3.0}  # fmt: skip
     study.enqueue_trial(tuned)
     trial = study.ask()
-    for name, value in tuned.items():  # the sampler's names fix the queued values
-        getattr(trial, "suggest_categorical" if isinstance(value, str) else "suggest_float")(
-            name,
-            *(
-                [["linear", "constant"]]
-                if name == "lr_schedule"
-                else [["128", "64"]]
-                if name == "net_arch"
-                else [1e-4, 10.0]
-            ),  # fmt: skip
-        )
+    sampler("cai")(trial, 1, 1, {})
     study.tell(trial, 900.0)
     file = tmp_path / "cai.yml"
     shutil.copy(config_file("cai"), file)
@@ -191,6 +183,17 @@ def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monke
     assert load_entry(file, "ThesisTracking-v0") == load_entry(config_file("cai"), "ThesisTracking-v0")
     model, _ = build_model("cai", "ThesisCartPole-v0", file)
     assert model.reward_scale == 3.0 and model.exploration_std == 0.2
+    # Validation then prefers the shipped trial: the file holds trial 1 now, so trial 0's values go back in;
+    # a file that still holds them only gets the mark.
+    original = load_entry(config_file("cai"), "ThesisCartPole-v0")
+    study.set_user_attr("validation", {"top": 1, "seeds": [101], "steps": 200, "means": {}, "chosen": 0})
+    assert "kept" not in tune.apply_best("thesis", "cai", "ThesisCartPole-v0", 24, file)
+    entry = load_entry(file, "ThesisCartPole-v0")
+    assert entry["learning_rate"] == original["learning_rate"] and entry["gamma"] == original["gamma"]
+    assert "trial 0 (the file's settings when the study began)" in file.read_text()
+    shutil.copy(config_file("cai"), file)
+    assert "kept" in tune.apply_best("thesis", "cai", "ThesisCartPole-v0", 24, file)
+    assert load_entry(file, "ThesisCartPole-v0") == original and "kept as they are" in file.read_text()
 
 
 def test_validation_trains_the_top_trials_on_other_tuning_seeds_and_apply_follows_it(tmp_path, monkeypatch):
