@@ -22,7 +22,9 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   # Tuned: study thesis__adhdp-delayed__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/adhdp-delayed__ThesisTrackingObstacle-v0.log),
-  # trial 15 of 25, tuning seed 100, values to 4 digits.
+  # trial 8 of 25, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
+  # (the top trial on seed 100 alone: 15); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0
   # Command: python -m benchmarks.tune --mode thesis --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0 --trials 24
   policy: MlpPolicy
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
@@ -30,16 +32,18 @@ ThesisTrackingObstacle-v0:
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.9773
-  exploration_std: 0.2284
-  learning_rate: lin_0.001585
-  actor_learning_rate: lin_5.538e-05
-  reward_scale: 3.382
-  policy_kwargs: "dict(net_arch=[128])"
+  gamma: 0.9871
+  exploration_std: 0.327
+  learning_rate: lin_0.04983
+  actor_learning_rate: lin_0.001033
+  reward_scale: 0.1185
+  policy_kwargs: "dict(net_arch=[64])"
 
 ThesisCartPole-v0:
   # Tuned: study thesis__adhdp-delayed__ThesisCartPole-v0 (benchmarks/studies/thesis/adhdp-delayed__ThesisCartPole-v0.log),
-  # trial 21 of 24, tuning seed 100, values to 4 digits.
+  # trial 0 (the file's settings when the study began) of 24, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
+  # (the top trial on seed 100 alone: 21); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos adhdp-delayed --tasks ThesisCartPole-v0
   # Command: python -m benchmarks.tune --mode thesis --algos adhdp-delayed --tasks ThesisCartPole-v0 --trials 24
   policy: MlpPolicy
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
@@ -47,11 +51,11 @@ ThesisCartPole-v0:
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.9444
-  exploration_std: 0.401
-  learning_rate: lin_0.001312
-  actor_learning_rate: lin_0.0003401
-  reward_scale: 1.386
+  gamma: 0.99
+  exploration_std: 0.3
+  learning_rate: 0.01
+  actor_learning_rate: 0.001
+  reward_scale: 1
   policy_kwargs: "dict(net_arch=[64])"
   env_kwargs:
     reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps

@@ -3,32 +3,38 @@
 
 ThesisTracking-v0:
   # Tuned: study thesis__cai__ThesisTracking-v0 (benchmarks/studies/thesis/cai__ThesisTracking-v0.log),
-  # best of 24 trials (trial 12), tuning seed 100, values to 4 digits.
-  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTracking-v0 --trials 24
+  # trial 34 of 48, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
+  # (the top trial on seed 100 alone: 47); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos cai --tasks ThesisTracking-v0
+  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTracking-v0 --trials 48
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.9663
-  exploration_std: 0.3385
-  learning_rate: lin_0.009513
-  actor_learning_rate: lin_0.00667
-  reward_scale: 9.391
+  gamma: 0.9602
+  exploration_std: 0.4713
+  learning_rate: lin_0.01194
+  actor_learning_rate: lin_0.006973
+  reward_scale: 58.49
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisTrackingObstacle-v0:
-  # Study thesis__cai__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/cai__ThesisTrackingObstacle-v0.log): its best trial of 24
-  # (trial 0, tuning seed 100) is these settings, queued first; kept as they are.
-  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTrackingObstacle-v0 --trials 24
+  # Tuned: study thesis__cai__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/cai__ThesisTrackingObstacle-v0.log),
+  # trial 33 of 48, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
+  # (the top trial on seed 100 alone: 0); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos cai --tasks ThesisTrackingObstacle-v0
+  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTrackingObstacle-v0 --trials 48
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.95
-  exploration_std: 0.1
-  learning_rate: lin_0.03
+  gamma: 0.8518
+  exploration_std: 0.4606
+  learning_rate: 0.02138
+  actor_learning_rate: 0.01117
+  reward_scale: 2.635
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisCartPole-v0:
