@@ -2,32 +2,47 @@
 # rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
 
 ThesisTracking-v0:
+  # Tuned: study thesis__ia__ThesisTracking-v0 (benchmarks/studies/thesis/ia__ThesisTracking-v0.log),
+  # trial 24 of 25, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
+  # (the top trial on seed 100 alone: 24); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos ia --tasks ThesisTracking-v0
+  # Command: python -m benchmarks.tune --mode thesis --algos ia --tasks ThesisTracking-v0 --trials 24
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: gradient
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.95
-  exploration_std: 0.1
-  learning_rate: lin_0.03
-  actor_learning_rate: 0.001  # tuned for IA, seed 100
-  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
+  gamma: 0.9162
+  exploration_std: 0.4953
+  learning_rate: lin_0.08314
+  actor_learning_rate: lin_0.001685
+  reward_scale: 0.5823
+  policy_kwargs: "dict(net_arch=[32], interpolation_points=5, weight_function='square')"
 
 ThesisTrackingObstacle-v0:
+  # Tuned: study thesis__ia__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/ia__ThesisTrackingObstacle-v0.log),
+  # trial 20 of 24, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
+  # (the top trial on seed 100 alone: 20); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos ia --tasks ThesisTrackingObstacle-v0
+  # Command: python -m benchmarks.tune --mode thesis --algos ia --tasks ThesisTrackingObstacle-v0 --trials 24
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: gradient
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.95
-  exploration_std: 0.1
-  learning_rate: lin_0.03
-  actor_learning_rate: 0.001
-  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
+  gamma: 0.9261
+  exploration_std: 0.3712
+  learning_rate: lin_0.0731
+  actor_learning_rate: lin_0.004868
+  reward_scale: 0.4147
+  policy_kwargs: "dict(net_arch=[32], interpolation_points=4, weight_function='exp')"
 
 ThesisCartPole-v0:
+  # Study thesis__ia__ThesisCartPole-v0 (benchmarks/studies/thesis/ia__ThesisCartPole-v0.log): its chosen trial of 25
+  # (trial 0) is these settings, queued first; kept as they are.
+  # Command: python -m benchmarks.tune --mode thesis --algos ia --tasks ThesisCartPole-v0 --trials 24
   policy: MlpPolicy
   actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
   online: true

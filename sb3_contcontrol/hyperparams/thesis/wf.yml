@@ -2,15 +2,23 @@
 # rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
 
 ThesisTracking-v0:
+  # Tuned: study thesis__wf__ThesisTracking-v0 (benchmarks/studies/thesis/wf__ThesisTracking-v0.log),
+  # trial 19 of 24, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
+  # (the top trial on seed 100 alone: 19); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos wf --tasks ThesisTracking-v0
+  # Command: python -m benchmarks.tune --mode thesis --algos wf --tasks ThesisTracking-v0 --trials 24
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.8  # tuned for Wire Fitting, seeds 100-101
-  exploration_std: 0.1
-  learning_rate: lin_0.03
-  policy_kwargs: "dict(net_arch=[64], n_wires=9)"
+  gamma: 0.803
+  exploration_std: 0.0354
+  learning_rate: lin_0.01585
+  reward_scale: 0.7967
+  advantage_scaling: 0.9852
+  online_target_tau: null
+  policy_kwargs: "dict(net_arch=[64], n_wires=10, smoothing=0.001183, relative_smoothing=False)"
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
