@@ -2,6 +2,11 @@
 # rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
 
 ThesisTracking-v0:
+  # Study thesis__ia-delayed__ThesisTracking-v0 (benchmarks/studies/thesis/ia-delayed__ThesisTracking-v0.log), 25 trials: these settings (outside
+  # its search space) validated better than its top trials; kept as they are.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
+  # (the top trial on seed 100 alone: 23); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos ia-delayed --tasks ThesisTracking-v0
+  # Command: python -m benchmarks.tune --mode thesis --algos ia-delayed --tasks ThesisTracking-v0 --trials 24
   policy: MlpPolicy
   actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
@@ -16,18 +21,24 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
 
 ThesisTrackingObstacle-v0:
+  # Tuned: study thesis__ia-delayed__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/ia-delayed__ThesisTrackingObstacle-v0.log),
+  # trial 17 of 24, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
+  # (the top trial on seed 100 alone: 23); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos ia-delayed --tasks ThesisTrackingObstacle-v0
+  # Command: python -m benchmarks.tune --mode thesis --algos ia-delayed --tasks ThesisTrackingObstacle-v0 --trials 24
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: gradient
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.95
-  exploration_std: 0.1
-  learning_rate: lin_0.03
-  actor_learning_rate: 0.001
-  policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
+  gamma: 0.9579
+  exploration_std: 0.3497
+  learning_rate: lin_0.0616
+  actor_learning_rate: lin_0.001173
+  reward_scale: 0.8398
+  policy_kwargs: "dict(net_arch=[128], interpolation_points=3, weight_function='exp')"
 
 ThesisCartPole-v0:
   # Study thesis__ia-delayed__ThesisCartPole-v0 (benchmarks/studies/thesis/ia-delayed__ThesisCartPole-v0.log): its chosen trial of 24
