@@ -26,11 +26,9 @@ class InterpolatingActors(ADHDP):
       target_scaled_j = target_j / Σ_k target_k,
       θ_A ← θ_A + β Σ_j (target_scaled_j - f(y_j)) f'(y_j) ∂y_j/∂θ_A, which pulls Σ_j f(y_j) toward 1
     - actor, ``actor_rule="gradient"`` (eq. 3.6, the default): gradient ascent on Q(s, A(s)) through the
-      normalisation. It is the default because it learns where eq. 3.7 does not: with every other default on
-      the cart pole's failure signal, eq. 3.7's targets f(y_j) + ∂Q/∂f(y_j) hardly differ from f(y_j) when the
-      values do, the pull of Σ_j f(y_j) toward 1 dominates Adam's normalised step, and the actor stays near
-      its first, central action (128 balanced steps against 1000 with eq. 3.6; README, "The plain
-      constructor"); the thesis-mode studies chose eq. 3.6 on both tracking tasks too.
+      normalisation. It is the default because it learns where eq. 3.7 does not: with every other default,
+      on the cart pole's failure signal, 1000 balanced steps on seeds 0-2 against eq. 3.7's 128 (README,
+      "The plain constructor"); the thesis-mode studies chose eq. 3.6 on both tracking tasks too.
 
     The number of points per dimension and f are the policy's:
     ``policy_kwargs=dict(interpolation_points=3, weight_function="exp")``. The delayed version:
