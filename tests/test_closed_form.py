@@ -127,7 +127,7 @@ def test_both_paths_of_a_replay_mode_update_learn_and_log_the_same_numbers():
             model = algorithm("MlpPolicy", "ThesisTracking-v0", seed=5, **settings)
             assert model._actor_form.mlp is not None and model._critic_form.mlp is not None
             if not closed:
-                model._actor_form.mlp = model._critic_form.mlp = None
+                model._replay_closed_form = False
             model.learn(150)
             model.train(gradient_steps=3, batch_size=24)
             trained.append(list(model.policy.parameters()))

@@ -107,8 +107,7 @@ class ADHDP(ThesisOffPolicyAlgorithm):
         critic_losses, actor_losses, td_errors, actor_updates = [], [], [], []
         # Both networks plain MLPs: the gradients come from their closed forms (as in thesis mode,
         # equal to autograd's bit for bit) and Adam steps with them; otherwise autograd computes them.
-        forms = (self._actor_form, self._critic_form, self._actor_target_form, self._critic_target_form)
-        closed_form = all(form is None or form.mlp is not None for form in forms)
+        closed_form = self._replay_closed_form
         # A(s') and Q(s', ·) from the target networks, or the networks themselves without them (tau=None).
         next_actor_form = self._actor_target_form or self._actor_form
         next_critic_form = self._critic_target_form or self._critic_form

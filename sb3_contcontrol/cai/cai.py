@@ -102,8 +102,7 @@ class CAI(ThesisOffPolicyAlgorithm):
         critic_losses, actor_losses, td_errors, updated_fractions = [], [], [], []
         # Plain MLPs: the gradients come from their closed forms (as in thesis mode, equal to autograd's
         # bit for bit) and Adam steps with them; otherwise autograd computes them.
-        forms = (self._actor_form, self._critic_form, self._critic_target_form)
-        closed_form = all(form is None or form.mlp is not None for form in forms)
+        closed_form = self._replay_closed_form
         bootstrap_form = self._critic_target_form or self._critic_form
         for _ in range(gradient_steps):
             self._n_updates += 1

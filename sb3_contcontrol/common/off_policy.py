@@ -280,6 +280,9 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         )
         target = self.critic_target
         self._critic_target_form = NetworkForm(target, target.value_net) if target is not None else None
+        # Replay mode takes its gradients from the closed forms when every network it uses has one.
+        forms = (self._actor_form, self._critic_form, self._actor_target_form, self._critic_target_form)
+        self._replay_closed_form = all(form is None or form.mlp is not None for form in forms)
 
     def _excluded_save_params(self) -> list[str]:
         return [
@@ -296,6 +299,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             "_critic_form",
             "_actor_target_form",
             "_critic_target_form",
+            "_replay_closed_form",
             "_online_transition",
         ]
 

@@ -77,8 +77,21 @@ class InterpolatingActors(ADHDP):
         weights = f_y.detach().requires_grad_(True)
         policy_q = self.critic(observations, self.actor.interpolate(weights))
         (dq_df,) = th.autograd.grad(policy_q.sum(), weights)
-        targets = (weights.detach() + dq_df).clamp_min(self.min_target)
+        return self._scale_targets(weights.detach(), dq_df)
+
+    def _scale_targets(self, f_y: th.Tensor, dq_df: th.Tensor) -> th.Tensor:
+        """Eq. 3.7's target_scaled_j from f(y_j) and ∂Q(s, A(s))/∂f(y_j) (the floor ``min_target`` first)."""
+        targets = (f_y + dq_df).clamp_min(self.min_target)
         return targets / targets.sum(dim=2, keepdim=True)
+
+    def _closed_form_weights(self, observations: th.Tensor) -> tuple[th.Tensor, th.Tensor, Any]:
+        """The actor's outputs y (batch, action_dim, points), f(y) and the closed form's cache (logs the weights)."""
+        y, actor_cache = self._actor_form.forward(observations)
+        y = y.view(-1, self.actor.action_dim, self.actor.interpolation_points)
+        f_y = self.actor.f(y)
+        if self._log_diagnostics:
+            self._record_weights(f_y)
+        return y, f_y, actor_cache
 
     def _record_weights(self, f_y: th.Tensor) -> None:
         """Log the entropy of the interpolation weights o and Σ_j f(y_j), averaged over the action dimensions
@@ -122,33 +135,21 @@ class InterpolatingActors(ADHDP):
     def _closed_form_actor_directions(self, observations: th.Tensor) -> tuple[th.Tensor, ...]:
         """The same directions as the autograd path above, from the closed forms of the networks and of
         the interpolation (equal bit for bit; tests/test_closed_form.py)."""
-        y, actor_cache = self._actor_form.forward(observations)
+        y, f_y, actor_cache = self._closed_form_weights(observations)
         actor = self.actor
-        y = y.view(-1, actor.action_dim, actor.interpolation_points)
-        f_y = actor.f(y)
-        if self._log_diagnostics:
-            self._record_weights(f_y)
         # ∂Q(s, A(s))/∂f(y_j), through A = Σ_i f(y_i) v_i / Σ_j f(y_j)
         dq_da = self._dq_da(observations, actor.interpolate(f_y))[1]
         dq_df = interpolation_backward(f_y, actor.action_values, dq_da)
-        if self.actor_rule == "gradient":
-            direction = dq_df  # eq. 3.6
-        else:
-            # eq. 3.7: target_scaled_j - f(y_j), target_j = f(y_j) + ∂Q/∂f(y_j)
-            targets = (f_y + dq_df).clamp_min(self.min_target)
-            direction = targets / targets.sum(dim=2, keepdim=True) - f_y
+        # eq. 3.6: ∂Q/∂f(y_j) itself; eq. 3.7: target_scaled_j - f(y_j), target_j = f(y_j) + ∂Q/∂f(y_j)
+        direction = dq_df if self.actor_rule == "gradient" else self._scale_targets(f_y, dq_df) - f_y
         grad_y = weight_function_backward(y, f_y, direction, actor.weight_function)
         return tuple(self._actor_form.backward(actor_cache, grad_y.reshape(y.shape[0], -1))[0])
 
     def _closed_form_actor_loss(self, observations: th.Tensor) -> tuple[th.Tensor, tuple[th.Tensor, ...]]:
         """Replay mode's actor loss (``_actor_loss``) and its gradient, from the closed forms, with the
         kernels autograd's backward functions use (MeanBackward's 1/n, PowBackward's 2x, ExpBackward, ...)."""
-        y, actor_cache = self._actor_form.forward(observations)
+        y, f_y, actor_cache = self._closed_form_weights(observations)
         actor, n = self.actor, observations.shape[0]
-        y = y.view(-1, actor.action_dim, actor.interpolation_points)
-        f_y = actor.f(y)
-        if self._log_diagnostics:
-            self._record_weights(f_y)
         if self.actor_rule == "gradient":  # eq. 3.6: -mean Q(s, A(s)) through the normalisation
             q_value, dq_da = self._dq_da(observations, actor.interpolate(f_y), th.full((n, 1), -1.0) / n)
             loss, grad_f = -q_value.mean(), interpolation_backward(f_y, actor.action_values, dq_da)
@@ -156,8 +157,7 @@ class InterpolatingActors(ADHDP):
             dq_df = interpolation_backward(
                 f_y, actor.action_values, self._dq_da(observations, actor.interpolate(f_y))[1]
             )
-            targets = (f_y + dq_df).clamp_min(self.min_target)
-            error = f_y - targets / targets.sum(dim=2, keepdim=True)
+            error = f_y - self._scale_targets(f_y, dq_df)
             loss = 0.5 * (error**2).sum(dim=(1, 2)).mean()
             grad_f = (th.tensor(0.5) / n) * (2.0 * error)
         grad_y = weight_function_backward(y, f_y, grad_f, actor.weight_function)
