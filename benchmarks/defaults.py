@@ -13,6 +13,9 @@ A candidate for a new default is tried with ``--set key=json`` (constructor keyw
 changes; its runs carry their ``overrides``, and the table shows the defaults only:
 
     python -m benchmarks.defaults --classes InterpolatingActors --set actor_rule='"gradient"' --first-seed 100 --seeds 2
+
+``policy_kwargs`` may be given as rl-zoo3 writes it, a string (``--set
+policy_kwargs='"dict(activation_fn=nn.ReLU)"'``): it is parsed as the zoo's files are, without eval.
 """
 
 import argparse
@@ -38,6 +41,16 @@ def commit() -> str:
     return result.stdout.strip() or "unknown"
 
 
+def constructor_kwargs(overrides: dict | None) -> dict:
+    """The candidate's keywords for the constructor: a ``policy_kwargs`` string parsed as in the zoo's files."""
+    from sb3_contcontrol.zoo.config import parse_policy_kwargs
+
+    kwargs = dict(overrides or {})
+    if isinstance(kwargs.get("policy_kwargs"), str):
+        kwargs["policy_kwargs"] = parse_policy_kwargs(kwargs["policy_kwargs"], "--set")
+    return kwargs
+
+
 def run(name: str, seed: int, overrides: dict | None = None) -> dict:
     import torch as th
 
@@ -46,7 +59,7 @@ def run(name: str, seed: int, overrides: dict | None = None) -> dict:
 
     th.set_num_threads(1)
     start = time.perf_counter()
-    model = getattr(sb3_contcontrol, name)("MlpPolicy", TASK, seed=seed, **(overrides or {}))
+    model = getattr(sb3_contcontrol, name)("MlpPolicy", TASK, seed=seed, **constructor_kwargs(overrides))
     model.learn()
     scores = evaluate(model, TASK, n_episodes=10)
     return {

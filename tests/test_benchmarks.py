@@ -289,3 +289,15 @@ def test_defaults_plans_each_candidate_apart_and_tables_only_the_defaults():
     records.append(record("CAI", 100, 7.0))  # a tuning seed without overrides: not a default's evaluation
     row = next(line for line in defaults.table(records).splitlines() if line.startswith("| CAI"))
     assert row == "| CAI | 2 | 600 | 600 ± 400 | 1000, 200 |"
+
+
+def test_defaults_candidate_policy_kwargs_string_is_parsed_as_the_zoo_files_are():
+    from torch import nn
+
+    from benchmarks import defaults
+
+    kwargs = defaults.constructor_kwargs({"policy_kwargs": "dict(net_arch=[32], activation_fn=nn.ReLU)", "gamma": 0.9})
+    assert kwargs == {"policy_kwargs": {"net_arch": [32], "activation_fn": nn.ReLU}, "gamma": 0.9}
+    assert defaults.constructor_kwargs(None) == {}
+    with pytest.raises(ValueError, match="policy_kwargs"):
+        defaults.constructor_kwargs({"policy_kwargs": "dict(activation_fn=os.system)"})
