@@ -29,7 +29,7 @@ def print_cai_learning(steps: int, n_episodes: int) -> None:
     for env_id in ("ThesisTracking-v0", "ThesisCartPole-v0"):
         start = time.perf_counter()
         record = run_one("CAI", env_id, 0, steps, n_episodes)
-        curve = ", ".join(f"{score:.2f}" for _, score in record["curve"])
+        curve = ", ".join(f"{score:.2f}" for _, score, *_ in record["curve"])
         print(f"\n{env_id}: {score_unit(env_id)}")
         print(f"  learning curve   {curve}")
         print(f"  final            {record['final_score']:9.3f}  ({time.perf_counter() - start:.0f} s)")

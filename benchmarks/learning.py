@@ -85,7 +85,7 @@ def run_one(
         "final_score": float(np.mean(final_scores)) if final_scores else float("nan"),
         "final_scores": final_scores,
         "solved": bool(env_id in CART_POLE_TASKS and final_scores and min(final_scores) >= 1000),
-        "curve": [(t, score) for t, score, _ in evaluation.history],
+        "curve": evaluation.curve(),
         "seconds": time.perf_counter() - start,
     }
 
@@ -142,7 +142,7 @@ def summarize(records: list[dict]) -> str:
         finished = [r for r in runs if not r.get("failed")]
         scores = np.array([r["final_score"] for r in finished])
         final = f"{scores.mean():.3f} ± {scores.std():.3f}" if finished else "-"
-        curves = [max(score for _, score in r["curve"]) for r in runs if r["curve"]]
+        curves = [max(point[1] for point in r["curve"]) for r in runs if r["curve"]]
         best = f"{np.mean(curves):.3f}" if curves else "-"
         solved = f"{sum(r['solved'] for r in runs)}/{len(runs)}" if task in CART_POLE_TASKS else ""
         seeds = f"{len(runs)}" + (f" ({len(runs) - len(finished)} diverged)" if len(finished) < len(runs) else "")

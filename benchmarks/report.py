@@ -59,7 +59,7 @@ def curve_area(curve: list[list[float]]) -> float:
 
 def steps_to_level(curve: list[list[float]], level: float) -> int | None:
     """The first evaluation's step at which the score reached ``level``, or None."""
-    for step, score in curve:
+    for step, score, *_ in curve:
         if score >= level:
             return int(step)
     return None

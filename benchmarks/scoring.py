@@ -75,6 +75,9 @@ class PeriodicEvaluation(BaseCallback):
 
     The scores land in ``self.history`` as ``(timesteps, mean score, scores)`` and in the logger
     as ``eval/score``; ``self.seconds`` is the time spent evaluating (to leave out of throughput).
+    ``self.cpu_seconds`` holds, for each evaluation, the CPU time the process had spent training
+    until then (``time.process_time`` since training started, the evaluations' own left out): the
+    compute axis of the learning curves, which counts the work done whatever else shares the machine.
 
     :param env_id: the task to evaluate on (a fresh env, separate seeds from training)
     :param eval_every: steps between evaluations
@@ -89,15 +92,28 @@ class PeriodicEvaluation(BaseCallback):
         self.n_episodes = n_episodes
         self.eval_seed = seed
         self.history: list[tuple[int, float, list[float]]] = []
+        self.cpu_seconds: list[float] = []
         self.seconds = 0.0
         self._next = eval_every
+        self._cpu_start = time.process_time()
+        self._eval_cpu = 0.0
+
+    def _on_training_start(self) -> None:
+        self._cpu_start = time.process_time()
+        self._eval_cpu = 0.0
 
     def _evaluate(self) -> None:
-        start = time.perf_counter()
+        start, cpu_start = time.perf_counter(), time.process_time()
+        self.cpu_seconds.append(cpu_start - self._cpu_start - self._eval_cpu)
         scores = evaluate(self.model, self.env_id, self.n_episodes, self.eval_seed)
         self.history.append((self.num_timesteps, float(np.mean(scores)), scores.tolist()))
         self.logger.record("eval/score", float(np.mean(scores)))
         self.seconds += time.perf_counter() - start
+        self._eval_cpu += time.process_time() - cpu_start
+
+    def curve(self) -> list[list[float]]:
+        """The learning curve as the run files keep it: ``[timesteps, mean score, training CPU-seconds]``."""
+        return [[t, score, cpu] for (t, score, _), cpu in zip(self.history, self.cpu_seconds, strict=True)]
 
     def _on_step(self) -> bool:
         if self.num_timesteps >= self._next:

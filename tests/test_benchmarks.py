@@ -3,6 +3,7 @@
 import json
 import sys
 
+import numpy as np
 import pytest
 
 from benchmarks import learning
@@ -14,6 +15,25 @@ def test_run_one_records_a_learning_curve():
     assert record["steps"] == 300 and record["curve"][-1][0] == 300
     assert len(record["curve"]) == 10
     assert -10 < record["final_score"] < 0
+
+
+def test_learning_curves_carry_the_training_cpu_seconds_without_the_evaluations(monkeypatch):
+    import time
+
+    from benchmarks import scoring
+
+    def slow_evaluate(*args, **kwargs):  # half a CPU-second of evaluation work each time
+        until = time.process_time() + 0.5
+        while time.process_time() < until:
+            pass
+        return np.zeros(1)
+
+    monkeypatch.setattr(scoring, "evaluate", slow_evaluate)
+    record = learning.run_one("CAI", "ThesisTracking-v0", seed=0, steps=500, eval_episodes=1)
+    cpu = [point[2] for point in record["curve"]]
+    assert len(cpu) == 10 and cpu[0] > 0 and all(b >= a for a, b in zip(cpu, cpu[1:], strict=False))
+    # Nine evaluations (4.5 CPU-seconds) happened before the last point: none of it is counted.
+    assert cpu[-1] < 2.0
 
 
 def test_cart_pole_training_reward_is_the_files_and_the_score_balanced_steps():

@@ -27,6 +27,8 @@ def test_tiny_grid_end_to_end(tmp_path):
     record = json.loads((tmp_path / runs[0]).read_text())
     assert record["failed"] is None and record["steps"] == 300 and len(record["curve"]) == 5
     assert record["steps_per_second"] > 0 and record["train_seconds"] <= record["seconds"]
+    assert [len(point) for point in record["curve"]] == [3] * 5  # steps, score, training CPU-seconds
+    assert record["curve"][-1][2] == record["train_cpu_seconds"] > 0
     assert (tmp_path / "tensorboard" / "ThesisTracking-v0" / "CAI__gaussian__thesis__seed0_1").is_dir()
     references = json.loads((tmp_path / "references.json").read_text())
     assert set(references["ThesisTracking-v0"]) == {"random", "greedy pursuit"}
