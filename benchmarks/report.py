@@ -1,21 +1,30 @@
-"""The benchmark report, made from the saved runs alone: ``report.md`` and one figure per task.
+"""The benchmark report, made from the saved runs alone: ``report.md`` and its figures.
 
     python -m benchmarks.report results/quick
 
-Per task, in the thesis's two forms:
+Statistics come from rliable (``benchmarks.statistics``); mean ± std stay beside them.
 
-- **final results**: the score at the end of training, mean, standard deviation (over seeds,
-  ddof = 1) and a 95% bootstrap interval of the mean (percentile method, 10,000 resamples);
-  the fraction of seeds that solved the task where that applies; diverged runs are counted
-  and left out of the statistics;
+- **All tasks together** (when every method has runs on every task with references): final
+  scores normalised between random (0) and the task's reference controller (1); IQM, median and
+  mean with 95% stratified-bootstrap intervals; performance profiles.
+- **The thesis's claims**, each a probability of improvement P(X > Y) with its interval and a
+  verdict: CAI ahead of the other three methods, Gaussian exploration ahead of epsilon-greedy, the
+  delayed versions ahead of the plain ones, and thesis mode against replay mode per method.
+
+Per task:
+
+- **final results**: the score at the end of training: mean and standard deviation (over
+  seeds, ddof = 1), the mean's and the IQM's 95% intervals; the fraction of seeds that solved
+  the task where that applies; diverged runs are counted and left out of these statistics;
 - **speed of learning**: the area under the learning curve, as the curve's mean height over
-  the run (trapezoids between evaluations, divided by the steps they span), and the steps at
-  which the evaluation score first reached the task's stated level;
+  the run (trapezoids between evaluations, divided by the steps they span), and the steps and
+  the training CPU-seconds at which the evaluation score first reached the task's stated level;
+  which method gets there first in steps and which in CPU-seconds;
 
 then the reference controllers' scores, the throughput (training steps per second, evaluation
-left out, and the ratio to DDPG's runs in the same grid), learning curves with shaded 95%
-intervals, and a paragraph saying which method won and whether the thesis's headline (CAI
-best, especially with Gaussian exploration) held.
+left out, and the ratio to DDPG's runs in the same grid), small multiples of the learning
+curves against steps and CPU-seconds (``benchmarks.figures``), and a paragraph saying which
+method won and whether the thesis's headline (CAI best) held.
 """
 
 import argparse
@@ -26,26 +35,19 @@ from typing import Any
 
 import numpy as np
 
-from benchmarks.atomic import save_figure, write_text
+from benchmarks import figures as draw
+from benchmarks import statistics
+from benchmarks.atomic import write_text
 from benchmarks.configs import TASKS
 
-BOOTSTRAP_RESAMPLES = 10_000
+# The methods the thesis names as CAI's rivals, and its two variants with a remedy.
+RIVALS = ("WF", "ADHDP", "IA")
+DELAYED = (("ADHDP-delayed", "ADHDP"), ("IA-delayed", "IA"))
 
 
 def load_runs(results: Path) -> list[dict[str, Any]]:
     """Every saved run under ``results/runs`` (temporary files of runs in flight are skipped)."""
     return [json.loads(path.read_text()) for path in sorted((results / "runs").rglob("*.json"))]
-
-
-def bootstrap_interval(values: np.ndarray, resamples: int = BOOTSTRAP_RESAMPLES, seed: int = 0) -> tuple[float, float]:
-    """95% percentile-bootstrap interval of the mean of ``values``."""
-    values = np.asarray(values, dtype=float)
-    if len(values) == 1:
-        return float(values[0]), float(values[0])
-    rng = np.random.default_rng(seed)
-    means = values[rng.integers(0, len(values), size=(resamples, len(values)))].mean(axis=1)
-    low, high = np.percentile(means, [2.5, 97.5])
-    return float(low), float(high)
 
 
 def curve_area(curve: list[list[float]]) -> float:
@@ -65,12 +67,22 @@ def steps_to_level(curve: list[list[float]], level: float) -> int | None:
     return None
 
 
+def cpu_seconds_to_level(curve: list[list[float]], level: float) -> float | None:
+    """The training CPU-seconds at the first evaluation that reached ``level`` (None: never, or no CPU column)."""
+    for point in curve:
+        if point[1] >= level:
+            return float(point[2]) if len(point) > 2 else None
+    return None
+
+
 def summarize_method(runs: list[dict[str, Any]], level: float) -> dict[str, Any]:
     """The numbers of one method on one task, over its seeds."""
     good = [run for run in runs if not run["failed"]]
     scores = np.array([run["final_score"] for run in good], dtype=float)
     areas = np.array([curve_area(run["curve"]) for run in good if run["curve"]], dtype=float)
     reached = [steps_to_level(run["curve"], level) for run in good]
+    cpu_reached = [cpu_seconds_to_level(run["curve"], level) for run in good]
+    cpu_reached = [seconds for seconds in cpu_reached if seconds is not None]
     speeds = [run["steps_per_second"] for run in runs if run.get("steps_per_second")]
     summary: dict[str, Any] = {
         "seeds": len(runs),
@@ -79,12 +91,15 @@ def summarize_method(runs: list[dict[str, Any]], level: float) -> dict[str, Any]
         "steps_per_second": float(np.median(speeds)) if speeds else None,
         "reached": sum(step is not None for step in reached),
         "steps_to_level": float(np.median([s for s in reached if s is not None])) if any(reached) else None,
+        "cpu_to_level": float(np.median(cpu_reached)) if cpu_reached else None,
     }
     if len(good):
+        estimates = statistics.task_estimates(scores)
         summary.update(
             mean=float(scores.mean()),
             std=float(scores.std(ddof=1)) if len(scores) > 1 else 0.0,
-            interval=bootstrap_interval(scores),
+            interval=estimates["mean"][1:],
+            iqm=estimates["iqm"],
             area=float(areas.mean()),
             area_std=float(areas.std(ddof=1)) if len(areas) > 1 else 0.0,
         )
@@ -110,26 +125,37 @@ def task_section(task: str, runs: list[dict[str, Any]], references: dict[str, fl
 
     solved_column = spec.solved_at is not None
     lines += ["### Final results", ""]
-    header = "| method | seeds | mean | std | 95% interval |" + (" solved |" if solved_column else "") + " diverged |"
+    lines.append("Mean ± std over seeds; the intervals are 95% stratified-bootstrap intervals (rliable).")
+    lines.append("")
+    header = "| method | seeds | mean | std | mean's interval | IQM [interval] |"
+    header += (" solved |" if solved_column else "") + " diverged |"
     lines += [header, "|" + "---|" * (header.count("|") - 1)]
     for label in ranked:
         s = summaries[label]
         interval = f"[{s['interval'][0]:.3f}, {s['interval'][1]:.3f}]" if "interval" in s else "–"
+        iqm = f"{s['iqm'][0]:.3f} [{s['iqm'][1]:.3f}, {s['iqm'][2]:.3f}]" if "iqm" in s else "–"
         solved = f" {s['solved']}/{s['seeds']} |" if solved_column else ""
-        row = f"| {label} | {s['seeds']} | {_number(s.get('mean'))} | {_number(s.get('std'))} | {interval} |"
+        row = f"| {label} | {s['seeds']} | {_number(s.get('mean'))} | {_number(s.get('std'))} | {interval} | {iqm} |"
         lines.append(row + solved + f" {s['failed']} |")
 
     lines += ["", "### Speed of learning", ""]
     lines.append(
-        f"Area: the learning curve's mean height over the run. Steps to level: the first evaluation at which "
-        f"the score reached {spec.level:g} (median over the seeds that reached it)."
+        f"Area: the learning curve's mean height over the run. Steps and CPU-seconds to the level: the first "
+        f"evaluation at which the score reached {spec.level:g} (median over the seeds that reached it); "
+        "CPU-seconds are the training process's, evaluations left out."
     )
-    lines += ["", "| method | area (mean ± std) | seeds reaching the level | steps to the level |", "|---|---|---|---|"]
+    lines += [
+        "",
+        "| method | area (mean ± std) | seeds reaching the level | steps to the level | CPU-seconds to the level |",
+        "|---|---|---|---|---|",
+    ]
     for label in sorted(summaries, key=lambda label: -summaries[label].get("area", -np.inf)):
         s = summaries[label]
         area = f"{s['area']:.3f} ± {s['area_std']:.3f}" if "area" in s else "–"
         to_level = "–" if s["steps_to_level"] is None else f"{s['steps_to_level']:.0f}"
-        lines.append(f"| {label} | {area} | {s['reached']}/{s['seeds'] - s['failed']} | {to_level} |")
+        cpu = _number(s["cpu_to_level"], 1)
+        lines.append(f"| {label} | {area} | {s['reached']}/{s['seeds'] - s['failed']} | {to_level} | {cpu} |")
+    lines += ["", first_to_level(summaries)]
 
     lines += ["", "### Throughput", ""]
     base = next((s["steps_per_second"] for label, s in summaries.items() if label == "DDPG"), None)
@@ -142,6 +168,21 @@ def task_section(task: str, runs: list[dict[str, Any]], references: dict[str, fl
         lines += ["", f"![Learning curves on {task}]({figure})"]
     lines += ["", "### What it shows", "", verdict(summaries, ranked, spec.unit), ""]
     return "\n".join(lines)
+
+
+def first_to_level(summaries: dict[str, dict[str, Any]]) -> str:
+    """Which method reaches the level first in steps and which in CPU-seconds (medians over seeds that did)."""
+    parts = []
+    for key, unit, digits in (("steps_to_level", "steps", 0), ("cpu_to_level", "CPU-seconds", 1)):
+        reached = {label: s[key] for label, s in summaries.items() if s[key] is not None}
+        if reached:
+            first = min(reached, key=lambda label: reached[label])
+            ties = sorted(label for label, value in reached.items() if value == reached[first] and label != first)
+            tied = f" (tied with {', '.join(ties)})" if ties else ""
+            parts.append(f"in {unit}, **{first}**{tied} ({reached[first]:.{digits}f})")
+        else:
+            parts.append(f"in {unit}, none" if key == "steps_to_level" else "in CPU-seconds, not recorded or none")
+    return "First to the level: " + "; ".join(parts) + "."
 
 
 def verdict(summaries: dict[str, dict[str, Any]], ranked: list[str], unit: str) -> str:
@@ -191,32 +232,88 @@ def verdict(summaries: dict[str, dict[str, Any]], ranked: list[str], unit: str) 
     return " ".join(text)
 
 
-def draw_curves(task: str, runs: list[dict[str, Any]], out: Path) -> None:
-    """Mean learning curve per method with a shaded 95% bootstrap interval at each evaluation."""
-    import matplotlib
+def final_scores(runs: list[dict[str, Any]]) -> dict[str, dict[str, list[float | None]]]:
+    """{label: {task: final scores by seed}}, None for a diverged run."""
+    finals: dict[str, dict[str, list]] = defaultdict(lambda: defaultdict(list))
+    for run in sorted(runs, key=lambda run: run["seed"]):
+        finals[run["label"]][run["task"]].append(None if run["failed"] else run["final_score"])
+    return {label: dict(per_task) for label, per_task in finals.items()}
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
-    by_method: dict[str, list[dict]] = defaultdict(list)
-    for run in runs:
-        if run["curve"] and not run["failed"]:
-            by_method[run["label"]].append(run)
-    fig, ax = plt.subplots(figsize=(7.5, 4.5), dpi=110)
-    for label, group in sorted(by_method.items()):
-        length = min(len(run["curve"]) for run in group)
-        steps = np.array([point[0] for point in group[0]["curve"][:length]])
-        scores = np.array([[point[1] for point in run["curve"][:length]] for run in group])
-        intervals = np.array([bootstrap_interval(scores[:, i], resamples=2000) for i in range(length)])
-        ax.plot(steps, scores.mean(axis=0), label=label, linewidth=1.2)
-        ax.fill_between(steps, intervals[:, 0], intervals[:, 1], alpha=0.15)
-    ax.set_xlabel("training steps")
-    ax.set_ylabel(TASKS[task].unit)
-    ax.set_title(task)
-    ax.legend(fontsize=6, ncol=2, loc="best")
-    fig.tight_layout()
-    save_figure(fig, out)
-    plt.close(fig)
+def _interval_text(estimate: tuple[float, float, float]) -> str:
+    return f"{estimate[0]:.3f} [{estimate[1]:.3f}, {estimate[2]:.3f}]"
+
+
+def claim_rows(matrices: dict[str, np.ndarray]) -> list[tuple[str, str, tuple[float, float, float], str]]:
+    """The thesis's claims as probabilities of improvement: (claim, comparison, P(X > Y), verdict) for
+    each pair of labels the grid has."""
+    comparisons: list[tuple[str, str, str]] = []
+    for rival in RIVALS:
+        comparisons.append(("CAI best of the four", "CAI gaussian thesis", f"{rival} gaussian thesis"))
+    methods = sorted({label.split()[0] for label in matrices if len(label.split()) == 3})
+    exploration, modes = "Gaussian exploration better than ε-greedy", "thesis mode against replay mode"
+    for method in methods:
+        comparisons.append((exploration, f"{method} gaussian thesis", f"{method} epsilon_greedy thesis"))
+    for delayed, plain in DELAYED:
+        comparisons.append(("delayed better than plain", f"{delayed} gaussian thesis", f"{plain} gaussian thesis"))
+    for method in methods:
+        comparisons.append((modes, f"{method} gaussian thesis", f"{method} gaussian replay"))
+    rows = []
+    for claim, x, y in comparisons:
+        if x in matrices and y in matrices:
+            probability = statistics.probability_of_improvement(matrices[x], matrices[y])
+            rows.append((claim, f"{x} > {y}", probability, statistics.verdict(probability)))
+    return rows
+
+
+def across_tasks(
+    runs: list[dict[str, Any]], references: dict[str, dict[str, float]], figures: Path | None
+) -> list[str]:
+    """The aggregate view and the thesis's claims (empty when no label covers every task)."""
+    matrices, tasks, per_task = statistics.score_matrices(final_scores(runs), references)
+    if not matrices:
+        return []
+    estimates = statistics.aggregates(matrices)
+    lines = [
+        "## All tasks together",
+        "",
+        f"Final scores normalised per task between the random policy (0) and the reference controller (1: "
+        f"greedy pursuit on the tracking tasks, the LQR controller on the cart pole) on {', '.join(tasks)}; "
+        f"{per_task} runs per task and method (the first seeds), a diverged run counting as 0. IQM: the mean of "
+        f"the middle half of all runs x tasks; median: of the tasks' mean scores (rliable's definition). "
+        f"Intervals: 95% stratified bootstrap over runs within tasks "
+        f"(rliable, {statistics.REPS} replications).",
+        "",
+        "| method | IQM [interval] | median [interval] | mean [interval] | mean ± std |",
+        "|---|---|---|---|---|",
+    ]
+    for label in sorted(estimates, key=lambda label: -estimates[label]["iqm"][0]):
+        e = estimates[label]
+        spread = f"{matrices[label].mean():.3f} ± {matrices[label].std(ddof=1) if matrices[label].size > 1 else 0:.3f}"
+        row = f"| {label} | {_interval_text(e['iqm'])} | {_interval_text(e['median'])} | {_interval_text(e['mean'])} |"
+        lines.append(row + f" {spread} |")
+    if figures is not None:
+        draw.aggregate(estimates, figures / "figures" / "aggregate.png")
+        draw.profiles(matrices, figures / "figures" / "profiles.png")
+        lines += ["", "![Aggregate scores](figures/aggregate.png)", "", "![Performance profiles](figures/profiles.png)"]
+    rows = claim_rows(matrices)
+    lines += ["", "## The thesis's claims", ""]
+    if not rows:
+        lines += ["This grid has none of the pairs the claims compare.", ""]
+        return lines
+    lines += [
+        "P(X > Y): the probability that a run of X ends above a run of Y on a task, averaged over the tasks "
+        "(rliable's probability of improvement), with its 95% interval. Verdict: **holds** when the interval "
+        "lies above 0.5, **reversed** when below, **not settled** when it contains 0.5. For thesis against "
+        "replay mode, *holds* means thesis mode ahead at the same number of steps.",
+        "",
+        "| claim | comparison | P(X > Y) [interval] | verdict |",
+        "|---|---|---|---|",
+    ]
+    for claim, comparison, probability, verdict_text in rows:
+        lines.append(f"| {claim} | {comparison} | {_interval_text(probability)} | {verdict_text} |")
+    lines.append("")
+    return lines
 
 
 def build_report(results: Path, figures: bool = True) -> str:
@@ -236,11 +333,12 @@ def build_report(results: Path, figures: bool = True) -> str:
         "evaluation episodes (seeds 10000 and up).",
         "",
     ]
+    lines += across_tasks(runs, references, results if figures else None)
     for task in [task for task in TASKS if task in by_task]:
         figure = None
         if figures:
             figure = f"figures/{task}.png"
-            draw_curves(task, by_task[task], results / figure)
+            draw.learning_curves(task, by_task[task], results / figure)
         lines.append(task_section(task, by_task[task], references.get(task, {}), figure))
     return "\n".join(lines) + "\n"
 

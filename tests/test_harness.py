@@ -3,7 +3,6 @@
 import json
 import shutil
 
-import numpy as np
 import pytest
 
 from benchmarks import configs, harness, report
@@ -83,16 +82,15 @@ def test_report_numbers_from_fixed_runs(tmp_path):
     # By hand: final scores 1000, 400, 700: mean 700, sample std 300; 1 of 3 solved.
     assert "| CAI gaussian thesis | 3 | 700.000 | 300.000 |" in text
     assert "| 1/3 | 0 |" in text
-    low, high = report.bootstrap_interval(np.array([1000.0, 400.0, 700.0]))
-    assert 400 <= low < 700 < high <= 1000
-    assert f"[{low:.3f}, {high:.3f}]" in text
+    # rliable's percentile interval of the mean of 3 seeds: each extreme has 1/27 > 2.5% of the resamples.
+    assert "| 700.000 | 300.000 | [400.000, 1000.000] | 700.000 [400.000, 1000.000] |" in text
     # Areas: (500*10 + 1000*10)/20 = 750, (100*10 + 300*10)/20 = 200, (300*10 + 600*10)/20 = 450: mean 466.667.
     assert report.curve_area([[0, 0.0], [10, 1000.0], [20, 1000.0]]) == 750.0
     assert "| CAI gaussian thesis | 466.667 ± 275.379 |" in text
     # Level 500: seed 0 at step 10, seed 2 at step 10 (500 >= 500), seed 1 never.
     assert "| 2/3 | 10 |" in text
     # DDPG: one diverged run, counted and left out.
-    assert "| DDPG | 2 | 100.000 | 0.000 | [100.000, 100.000] | 0/2 | 1 |" in text
+    assert "| DDPG | 2 | 100.000 | 0.000 | [100.000, 100.000] | 100.000 [100.000, 100.000] | 0/2 | 1 |" in text
     assert "1 diverged" in text
     # Throughput: medians 300 and 100, ratio 3.00.
     assert "| CAI gaussian thesis | 300 | 3.00 |" in text
@@ -163,7 +161,7 @@ def test_a_diverging_run_is_recorded_and_the_grid_goes_on(tmp_path, monkeypatch)
     ddpg = json.loads((tmp_path / "runs" / "ThesisTracking-v0" / "DDPG__seed0.json").read_text())
     assert "NaN" in cai["failed"] and cai["final_score"] is None
     assert ddpg["failed"] is None
-    assert "| CAI gaussian thesis | 1 | – | – | – | 1 |" in report.build_report(tmp_path, figures=False)
+    assert "| CAI gaussian thesis | 1 | – | – | – | – | 1 |" in report.build_report(tmp_path, figures=False)
 
 
 def test_ray_backend_runs_the_tiny_grid(tmp_path):

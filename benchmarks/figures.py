@@ -1,0 +1,158 @@
+"""The report's figures, drawn from the saved runs with matplotlib (intervals from rliable).
+
+- ``learning_curves``: one figure per task, small multiples: a panel per thesis method (Wire
+  Fitting; ADHDP and its delayed version; Interpolating Actors and its delayed version; CAI and
+  CACLA+Var), each with its variants and the baselines, the median over seeds with its 95%
+  interval; the top row against training steps, the bottom row against training CPU-seconds
+  (log scale: the methods' costs per step differ by more than ten times).
+- ``aggregate``: IQM, median and mean of the normalised final scores with their intervals.
+- ``profiles``: performance profiles, the fraction of runs above each normalised score.
+
+A method has the same colour in every figure (``COLORS``); the exploration and the mode are the
+line style (``LINESTYLES``).
+"""
+
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from benchmarks import statistics
+from benchmarks.atomic import save_figure
+from benchmarks.configs import BASELINES, TASKS
+
+COLORS = {
+    "WF": "tab:blue",
+    "ADHDP": "tab:orange",
+    "ADHDP-delayed": "tab:brown",
+    "IA": "tab:green",
+    "IA-delayed": "tab:olive",
+    "CAI": "tab:red",
+    "CAI-var": "tab:purple",
+    "DDPG": "tab:gray",
+    "TD3": "black",
+    "TQC": "tab:cyan",
+}
+LINESTYLES = {
+    ("gaussian", "thesis"): "-",
+    ("epsilon_greedy", "thesis"): ":",
+    ("gaussian", "replay"): "--",
+    ("epsilon_greedy", "replay"): "-.",
+}
+PANELS = {
+    "Wire Fitting": ("WF",),
+    "ADHDP": ("ADHDP", "ADHDP-delayed"),
+    "Interpolating Actors": ("IA", "IA-delayed"),
+    "CAI": ("CAI", "CAI-var"),
+}
+
+
+def color(label: str) -> str:
+    """The colour of a label's method (``"CAI-var gaussian thesis"`` -> CACLA+Var's)."""
+    return COLORS.get(label.split()[0], "tab:pink")
+
+
+def linestyle(label: str) -> str:
+    parts = label.split()
+    return LINESTYLES.get(tuple(parts[1:3]), "-") if len(parts) == 3 else "-"
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def curve_arrays(group: list[dict[str, Any]]) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """Steps, scores (runs x evaluations) and the median CPU-seconds at each evaluation (None if
+    the runs predate the CPU column), over the evaluations every run has."""
+    length = min(len(run["curve"]) for run in group)
+    steps = np.array([point[0] for point in group[0]["curve"][:length]], dtype=float)
+    scores = np.array([[point[1] for point in run["curve"][:length]] for run in group], dtype=float)
+    if all(len(point) > 2 for run in group for point in run["curve"][:length]):
+        cpu = np.median([[point[2] for point in run["curve"][:length]] for run in group], axis=0)
+    else:
+        cpu = None
+    return steps, scores, cpu
+
+
+def learning_curves(task: str, runs: list[dict[str, Any]], out: Path) -> None:
+    """Small multiples of one task's learning curves (see the module's docstring)."""
+    plt = _pyplot()
+    by_label: dict[str, list[dict]] = defaultdict(list)
+    for run in runs:
+        if run["curve"] and not run["failed"]:
+            by_label[run["label"]].append(run)
+    baselines = sorted(label for label in by_label if label in BASELINES)
+    panels = [
+        (title, sorted(label for label in by_label if label.split()[0] in methods)) for title, methods in PANELS.items()
+    ]
+    panels = [(title, labels) for title, labels in panels if labels] or [("baselines", [])]
+    with_cpu = all(curve_arrays(group)[2] is not None for group in by_label.values())
+    rows = 2 if with_cpu else 1  # runs saved before the CPU column have the steps row only
+    fig, axes = plt.subplots(rows, len(panels), figsize=(3.6 * len(panels), 3.3 * rows), dpi=110, squeeze=False)
+    for column, (title, labels) in enumerate(panels):
+        for label in labels + baselines:
+            steps, scores, cpu = curve_arrays(by_label[label])
+            median, low, high = statistics.curve_band(scores)
+            style = {"color": color(label), "linestyle": linestyle(label), "linewidth": 1.3}
+            for row, x in ((0, steps), (1, cpu))[:rows]:
+                axes[row, column].plot(x, median, label=label, **style)
+                axes[row, column].fill_between(x, low, high, color=color(label), alpha=0.12, linewidth=0)
+        axes[0, column].set_title(title, fontsize=9)
+        axes[0, column].set_xlabel("training steps", fontsize=8)
+        if with_cpu:
+            axes[1, column].set_xlabel("training CPU-seconds", fontsize=8)
+            axes[1, column].set_xscale("log")
+        axes[0, column].legend(fontsize=5.5, loc="best")
+        for row in range(rows):
+            axes[row, column].tick_params(labelsize=7)
+    for row in range(rows):
+        axes[row, 0].set_ylabel(TASKS[task].unit, fontsize=8)
+    fig.suptitle(f"{task}: median over seeds, 95% interval", fontsize=10)
+    fig.tight_layout()
+    save_figure(fig, out)
+    plt.close(fig)
+
+
+def aggregate(estimates: dict[str, dict[str, tuple[float, float, float]]], out: Path) -> None:
+    """IQM, median and mean of the normalised scores per label, as intervals, best IQM on top."""
+    plt = _pyplot()
+    labels = sorted(estimates, key=lambda label: estimates[label]["iqm"][0])
+    fig, axes = plt.subplots(1, 3, figsize=(11, 0.28 * len(labels) + 1.4), dpi=110, sharey=True)
+    for axis, name in zip(axes, ("iqm", "median", "mean"), strict=True):
+        for row, label in enumerate(labels):
+            point, low, high = estimates[label][name]
+            axis.barh(row, high - low, left=low, height=0.6, color=color(label), alpha=0.75)
+            axis.plot([point, point], [row - 0.3, row + 0.3], color="black", linewidth=1.2)
+        axis.set_title({"iqm": "IQM", "median": "median", "mean": "mean"}[name], fontsize=9)
+        axis.axvline(0, color="gray", linewidth=0.6, linestyle=":")
+        axis.axvline(1, color="gray", linewidth=0.6, linestyle=":")
+        axis.set_xlabel("normalised score (random 0, reference 1)", fontsize=7)
+        axis.tick_params(labelsize=7)
+    axes[0].set_yticks(range(len(labels)), labels, fontsize=7)
+    fig.tight_layout()
+    save_figure(fig, out)
+    plt.close(fig)
+
+
+def profiles(matrices: dict[str, np.ndarray], out: Path) -> None:
+    """Performance profiles with their intervals."""
+    plt = _pyplot()
+    top = max(1.2, max(float(m.max()) for m in matrices.values()))
+    taus = np.linspace(min(0.0, min(float(m.min()) for m in matrices.values())), top, 61)
+    points, intervals = statistics.performance_profiles(matrices, taus)
+    fig, ax = plt.subplots(figsize=(7.5, 4.5), dpi=110)
+    for label in sorted(matrices):
+        ax.plot(taus, points[label], color=color(label), linestyle=linestyle(label), label=label, linewidth=1.3)
+        ax.fill_between(taus, intervals[label][0], intervals[label][1], color=color(label), alpha=0.1, linewidth=0)
+    ax.set_xlabel("normalised score τ (random 0, reference controller 1)")
+    ax.set_ylabel("fraction of runs with score > τ")
+    ax.legend(fontsize=5.5, ncol=2, loc="best")
+    fig.tight_layout()
+    save_figure(fig, out)
+    plt.close(fig)

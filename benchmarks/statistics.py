@@ -1,0 +1,159 @@
+"""The report's statistics, from rliable (Agarwal et al., "Deep reinforcement learning at the edge
+of the statistical precipice", 2021), the field's library for them:
+
+- per task, the mean and the interquartile mean (IQM) of the final scores, each with a 95%
+  stratified-bootstrap interval (percentile method);
+- across tasks, on scores normalised between the random policy (0) and the task's reference
+  controller (1): IQM (over all runs x tasks), median (rliable's: of the tasks' mean scores) and
+  mean with their intervals, performance profiles (the fraction of
+  runs above each normalised score τ), and the probability of improvement P(X > Y) of one method
+  over another, averaged over the tasks, with its interval;
+- learning curves: the median over seeds at each evaluation with its interval.
+
+Bootstraps use ``REPS`` replications and a fixed random state, so a report made twice from the
+same runs is the same report.
+"""
+
+import warnings
+from typing import Any
+
+import numpy as np
+
+REPS = 2000
+CONFIDENCE = 0.95
+
+
+def _random_state(seed: int = 0) -> np.random.RandomState:
+    return np.random.RandomState(seed)
+
+
+def _interval_estimates(score_dict: dict[str, Any], func: Any) -> tuple[dict[str, Any], dict[str, Any]]:
+    """rliable's ``get_interval_estimates`` with the report's replications, coverage and random state."""
+    from rliable import library as rly
+
+    with warnings.catch_warnings():  # arch's notice that RandomState gives way to Generator one day
+        warnings.simplefilter("ignore", FutureWarning)
+        return rly.get_interval_estimates(
+            score_dict, func, reps=REPS, confidence_interval_size=CONFIDENCE, random_state=_random_state()
+        )
+
+
+def _estimate(scores: np.ndarray | tuple[np.ndarray, ...], func: Any) -> tuple[float, float, float]:
+    """rliable's point estimate and stratified-bootstrap interval of ``func`` over ``scores``."""
+    points, intervals = _interval_estimates({"x": scores}, func)
+    return float(np.ravel(points["x"])[0]), float(np.ravel(intervals["x"])[0]), float(np.ravel(intervals["x"])[1])
+
+
+def task_estimates(values: np.ndarray) -> dict[str, tuple[float, float, float]]:
+    """Mean and IQM of one method's final scores on one task, each as (point, low, high)."""
+    from rliable import metrics
+
+    scores = np.asarray(values, dtype=float).reshape(-1, 1)  # runs x 1 task
+    if len(scores) == 1:
+        value = float(scores[0, 0])
+        return {"mean": (value, value, value), "iqm": (value, value, value)}
+    return {
+        "mean": _estimate(scores, lambda x: np.array([metrics.aggregate_mean(x)])),
+        "iqm": _estimate(scores, lambda x: np.array([metrics.aggregate_iqm(x)])),
+    }
+
+
+def reference_score(references: dict[str, float]) -> float | None:
+    """A task's reference controller's score (greedy pursuit, the LQR controller): the one not random."""
+    others = [value for name, value in references.items() if name != "random"]
+    return others[0] if others else None
+
+
+def normalize(score: float, references: dict[str, float]) -> float:
+    """``score`` on the scale random = 0, reference controller = 1."""
+    reference = reference_score(references)
+    if reference is None or "random" not in references or reference == references["random"]:
+        raise ValueError(f"references={references!r}: expected 'random' and a reference controller's score")
+    return (score - references["random"]) / (reference - references["random"])
+
+
+def score_matrices(
+    finals: dict[str, dict[str, list[float | None]]], references: dict[str, dict[str, float]]
+) -> tuple[dict[str, np.ndarray], list[str], int]:
+    """Normalised final scores as rliable takes them: {label: runs x tasks}.
+
+    ``finals[label][task]`` lists the label's final scores by seed (None for a diverged run, which
+    counts as the random policy's score: 0). Only labels with runs on every task that has both
+    references (random and a controller) enter, each with the same number of runs per task (the
+    fewest any label has; the first seeds), so that every bootstrap is stratified over the same tasks.
+
+    :return: the matrices, the tasks (columns) and the runs per task
+    """
+
+    def normalisable(task: str) -> bool:
+        known = references.get(task, {})
+        return "random" in known and reference_score(known) not in (None, known["random"])
+
+    tasks = sorted({task for per_task in finals.values() for task in per_task if normalisable(task)})
+    labels = [label for label, per_task in finals.items() if tasks and all(task in per_task for task in tasks)]
+    if not labels:
+        return {}, tasks, 0
+    runs = min(len(finals[label][task]) for label in labels for task in tasks)
+    matrices = {}
+    for label in labels:
+        columns = []
+        for task in tasks:
+            scores = finals[label][task][:runs]
+            columns.append([0.0 if s is None else normalize(s, references[task]) for s in scores])
+        matrices[label] = np.array(columns, dtype=float).T
+    return matrices, tasks, runs
+
+
+def aggregates(matrices: dict[str, np.ndarray]) -> dict[str, dict[str, tuple[float, float, float]]]:
+    """IQM, median and mean over runs and tasks of each label's normalised scores, with intervals."""
+    from rliable import metrics
+
+    def func(x: np.ndarray) -> np.ndarray:
+        return np.array([metrics.aggregate_iqm(x), metrics.aggregate_median(x), metrics.aggregate_mean(x)])
+
+    points, intervals = _interval_estimates(matrices, func)
+    return {
+        label: {
+            name: (float(points[label][i]), float(intervals[label][0, i]), float(intervals[label][1, i]))
+            for i, name in enumerate(("iqm", "median", "mean"))
+        }
+        for label in matrices
+    }
+
+
+def probability_of_improvement(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
+    """P(X > Y): the chance that a run of X scores above a run of Y on a task, averaged over the
+    tasks (Mann-Whitney U), with its stratified-bootstrap interval; ``x``, ``y``: runs x tasks."""
+    from rliable import metrics
+
+    return _estimate((np.asarray(x, dtype=float), np.asarray(y, dtype=float)), metrics.probability_of_improvement)
+
+
+def verdict(probability: tuple[float, float, float]) -> str:
+    """What an interval of P(X > Y) says: X ahead, Y ahead, or not settled by these seeds."""
+    _, low, high = probability
+    if low > 0.5:
+        return "holds"
+    if high < 0.5:
+        return "reversed"
+    return "not settled"
+
+
+def performance_profiles(
+    matrices: dict[str, np.ndarray], taus: np.ndarray
+) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """The fraction of runs (over all tasks) with a normalised score above each τ, with intervals."""
+    from rliable import library as rly
+
+    # rliable's create_performance_profile with its own score distribution, here with a fixed random state.
+    return _interval_estimates(matrices, lambda scores: rly.score_distributions(scores, taus))
+
+
+def curve_band(scores: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Median over runs at each evaluation and its interval; ``scores``: runs x evaluations."""
+    scores = np.asarray(scores, dtype=float)
+    if len(scores) == 1:
+        return scores[0], scores[0], scores[0]
+    # runs x 1 task x evaluations: the runs are resampled, each keeping its whole curve
+    points, intervals = _interval_estimates({"x": scores[:, None, :]}, lambda x: np.median(x[:, 0, :], axis=0))
+    return points["x"], intervals["x"][0], intervals["x"][1]

@@ -1,0 +1,105 @@
+"""The report's statistics (rliable) and its aggregate view, on runs whose numbers are known."""
+
+import json
+
+import numpy as np
+import pytest
+
+from benchmarks import report, statistics
+
+REFERENCES = {
+    "ThesisCartPole-v0": {"random": 0.0, "linear (LQR)": 1000.0},
+    "ThesisTracking-v0": {"random": -5.0, "greedy pursuit": -1.0},
+}
+
+
+@pytest.fixture(autouse=True)
+def few_replications(monkeypatch):
+    monkeypatch.setattr(statistics, "REPS", 300)
+
+
+def test_normalised_scores_run_from_random_to_the_reference_controller():
+    assert statistics.normalize(0.0, REFERENCES["ThesisCartPole-v0"]) == 0.0
+    assert statistics.normalize(500.0, REFERENCES["ThesisCartPole-v0"]) == 0.5
+    assert statistics.normalize(-1.0, REFERENCES["ThesisTracking-v0"]) == 1.0
+    assert statistics.normalize(-0.2, REFERENCES["ThesisTracking-v0"]) == pytest.approx(1.2)  # above the reference
+    with pytest.raises(ValueError, match="references"):
+        statistics.normalize(1.0, {"random": 0.0})
+
+
+def test_score_matrices_count_a_diverged_run_as_random_and_keep_only_labels_on_every_task():
+    finals = {
+        "CAI": {"ThesisCartPole-v0": [1000.0, None, 500.0], "ThesisTracking-v0": [-1.0, -3.0, -5.0]},
+        "WF": {"ThesisCartPole-v0": [0.0, 250.0], "ThesisTracking-v0": [-5.0, -4.0]},
+        "TD3": {"ThesisCartPole-v0": [1000.0]},  # no tracking run: left out of the aggregate
+    }
+    matrices, tasks, runs = statistics.score_matrices(finals, REFERENCES)
+    assert tasks == ["ThesisCartPole-v0", "ThesisTracking-v0"] and runs == 2 and set(matrices) == {"CAI", "WF"}
+    np.testing.assert_allclose(matrices["CAI"], [[1.0, 1.0], [0.0, 0.5]])  # runs x tasks, first 2 seeds
+    np.testing.assert_allclose(matrices["WF"], [[0.0, 0.0], [0.25, 0.25]])
+
+
+def test_aggregate_iqm_trims_a_quarter_at_each_end():
+    scores = np.array([[0.0], [1.0], [2.0], [3.0], [4.0], [5.0], [6.0], [100.0]])  # 8 runs, 1 task
+    estimates = statistics.aggregates({"x": scores})["x"]
+    assert estimates["iqm"][0] == pytest.approx(3.5)  # mean of 2, 3, 4, 5
+    assert estimates["mean"][0] == pytest.approx(121 / 8)
+    assert estimates["median"][0] == pytest.approx(121 / 8)  # rliable's median: of the tasks' mean scores
+    low, high = estimates["iqm"][1:]
+    assert low <= 3.5 <= high
+
+
+def test_probability_of_improvement_and_its_verdict():
+    better, worse = np.array([[3.0, 3.0], [4.0, 4.0]]), np.array([[1.0, 1.0], [2.0, 2.0]])
+    probability = statistics.probability_of_improvement(better, worse)
+    assert probability == (1.0, 1.0, 1.0)
+    assert statistics.verdict(probability) == "holds"
+    assert statistics.verdict(statistics.probability_of_improvement(worse, better)) == "reversed"
+    mixed = statistics.probability_of_improvement(np.array([[1.0], [4.0]]), np.array([[2.0], [3.0]]))
+    assert mixed[0] == 0.5 and statistics.verdict(mixed) == "not settled"
+    assert statistics.verdict((0.7, 0.51, 0.9)) == "holds"
+    assert statistics.verdict((0.6, 0.45, 0.75)) == statistics.verdict((0.4, 0.25, 0.55)) == "not settled"
+    assert statistics.verdict((0.3, 0.1, 0.49)) == "reversed"
+
+
+def test_curve_band_is_the_median_over_runs_at_each_evaluation():
+    scores = np.array([[0.0, 1.0, 2.0], [0.0, 3.0, 4.0], [0.0, 5.0, 9.0]])
+    median, low, high = statistics.curve_band(scores)
+    np.testing.assert_allclose(median, [0.0, 3.0, 4.0])
+    assert (low <= median).all() and (median <= high).all() and high[1] <= 5.0
+
+
+def saved(label, task, seed, final, curve, failed=None):
+    return {
+        "run_id": f"{task}/{label.replace(' ', '__')}__seed{seed}",
+        "label": label, "method": label.split()[0], "task": task, "seed": seed, "steps": 20, "session": "s",
+        "failed": failed, "final_score": final, "final_scores": [] if failed else [final],
+        "solved": False, "curve": curve, "steps_per_second": 100.0,
+    }  # fmt: skip
+
+
+def test_report_gives_the_aggregate_the_claims_and_who_reaches_the_level_first_in_cpu_seconds(tmp_path):
+    runs = []
+    for seed in range(3):
+        for task, good, bad in (("ThesisCartPole-v0", 900.0, 100.0), ("ThesisTracking-v0", -1.5, -4.5)):
+            # CAI gets to the level at step 10 after 2 CPU-seconds; TD3 at step 10 too, after 50.
+            level = 500.0 if task == "ThesisCartPole-v0" else -1.0
+            runs.append(saved("CAI gaussian thesis", task, seed, good, [[10, level, 2.0], [20, good, 4.0]]))
+            runs.append(saved("WF gaussian thesis", task, seed, bad, [[10, bad, 3.0], [20, bad, 6.0]]))
+            runs.append(saved("TD3", task, seed, good, [[5, bad, 25.0], [10, level, 50.0]]))
+    for run in runs:
+        path = tmp_path / "runs" / f"{run['run_id']}.json"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(run))
+    (tmp_path / "references.json").write_text(json.dumps(REFERENCES))
+    text = report.build_report(tmp_path, figures=True)
+
+    assert "## All tasks together" in text and "3 runs per task" in text
+    # CAI: 0.9 on the cart pole and (−1.5 + 5) / 4 = 0.875 on tracking: IQM of 0.9 x3, 0.875 x3.
+    assert "| CAI gaussian thesis | 0.887 [" in text
+    assert "| CAI best of the four | CAI gaussian thesis > WF gaussian thesis | 1.000 [1.000, 1.000] | holds |" in text
+    assert "First to the level: in steps, **TD3** (10)" not in text  # CAI ties TD3 at step 10
+    assert "in CPU-seconds, **CAI gaussian thesis** (2.0)" in text
+    assert "| CAI gaussian thesis | " in text and "| 3/3 | 10 | 2.0 |" in text
+    for figure in ("aggregate.png", "profiles.png", "ThesisTracking-v0.png"):
+        assert (tmp_path / "figures" / figure).stat().st_size > 1000
