@@ -52,7 +52,12 @@ THESIS_TASKS = ("ThesisTracking-v0", "ThesisTrackingObstacle-v0", "ThesisCartPol
 
 @dataclass(frozen=True)
 class Suite:
-    """A named grid. ``steps`` None: each task's ``n_timesteps`` from the YAML files."""
+    """A named grid. ``steps`` None: each task's ``n_timesteps`` from the YAML files.
+
+    ``seeds`` is every row's number of seeds unless ``replay_seeds`` (the thesis's methods in
+    replay mode, with ``replay_explorations``, default ``explorations``) or ``baseline_seeds``
+    (per baseline) say otherwise: the costly rows can have fewer seeds than the thesis-mode ones.
+    """
 
     tasks: tuple[str, ...]
     methods: tuple[str, ...]
@@ -63,6 +68,25 @@ class Suite:
     steps: int | None = None
     evaluations: int = 10
     eval_episodes: int = 10
+    replay_seeds: int | None = None
+    replay_explorations: tuple[str, ...] | None = None
+    baseline_seeds: tuple[tuple[str, int], ...] = ()
+
+    def seeds_of(self, method: str, mode: str | None) -> int:
+        """The number of seeds of a row: a baseline, or a thesis method in a mode."""
+        if method in BASELINES:
+            return dict(self.baseline_seeds).get(method, self.seeds)
+        return (self.replay_seeds or self.seeds) if mode == "replay" else self.seeds
+
+    def variants(self, method: str) -> list[tuple[str | None, str | None]]:
+        """The (exploration, mode) rows of a method: one for a baseline."""
+        if method in BASELINES:
+            return [(None, None)]
+        rows = []
+        for mode in self.modes:
+            explorations = (self.replay_explorations or self.explorations) if mode == "replay" else self.explorations
+            rows += [(exploration, mode) for exploration in explorations]
+        return rows
 
 
 SUITES: dict[str, Suite] = {
@@ -77,7 +101,19 @@ SUITES: dict[str, Suite] = {
         evaluations=5,
         eval_episodes=5,
     ),
-    "thesis": Suite(THESIS_TASKS, tuple(THESIS_METHODS), EXPLORATIONS, MODES, tuple(BASELINES), seeds=10),
+    # The thesis's comparison (issue 13): both explorations in thesis mode and DDPG and TD3, 10 seeds;
+    # the costly rows (replay mode with Gaussian exploration, TQC) 3 seeds.
+    "thesis": Suite(
+        THESIS_TASKS,
+        tuple(THESIS_METHODS),
+        EXPLORATIONS,
+        MODES,
+        tuple(BASELINES),
+        seeds=10,
+        replay_seeds=3,
+        replay_explorations=("gaussian",),
+        baseline_seeds=(("TQC", 3),),
+    ),
     "full": Suite(tuple(TASKS), tuple(THESIS_METHODS), EXPLORATIONS, MODES, tuple(BASELINES), seeds=10),
 }
 
@@ -140,7 +176,10 @@ def build_grid(
     tasks: list[str] | None = None,
     steps: int | None = None,
 ) -> list[RunSpec]:
-    """Every run of a suite (optionally narrowed), with its hyperparameters read and checked."""
+    """Every run of a suite (optionally narrowed), with its hyperparameters read and checked.
+
+    ``seeds`` (when given) is every row's number of seeds, overriding the suite's per-row counts.
+    """
     if suite_name not in SUITES:
         raise ConfigError(f"unknown suite {suite_name!r}: expected one of {list(SUITES)}")
     suite = SUITES[suite_name]
@@ -153,10 +192,7 @@ def build_grid(
     specs = []
     for task in chosen_tasks:
         for method in chosen_methods:
-            variants = (
-                [(None, None)] if method in BASELINES else [(e, m) for m in suite.modes for e in suite.explorations]
-            )
-            for exploration, mode in variants:
+            for exploration, mode in suite.variants(method):
                 path = config_path(method, mode)
                 entries = load_yaml(path)
                 if task not in entries:
@@ -167,7 +203,7 @@ def build_grid(
                     message = f"n_timesteps={budget!r}: expected a number of steps >= 1"
                     raise ConfigError(f"{shown(path)}: {task}: {message}")
                 budget = int(budget)
-                for seed in range(seeds or suite.seeds):
+                for seed in range(seeds or suite.seeds_of(method, mode)):
                     specs.append(
                         RunSpec(
                             method=method,

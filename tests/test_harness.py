@@ -247,3 +247,19 @@ def test_normalize_wraps_vecnormalize_and_scores_the_raw_task(tmp_path, monkeypa
     monkeypatch.setattr(normalizer, "normalize_obs", lambda obs: seen.append(obs) or obs)
     evaluate(model, spec.task, n_episodes=1)
     assert len(seen) == 300  # every observation of the episode went through the model's statistics
+
+
+def test_the_thesis_suite_is_the_comparison_issue_13_names():
+    from collections import Counter
+
+    specs = build_grid("thesis")
+    rows = Counter((spec.method if spec.mode is None else (spec.mode, spec.exploration)) for spec in specs)
+    # The seven variants x both explorations in thesis mode on the three tasks, 10 seeds: 420 runs.
+    assert rows[("thesis", "gaussian")] == rows[("thesis", "epsilon_greedy")] == 7 * 3 * 10
+    assert rows["DDPG"] == rows["TD3"] == 3 * 10
+    # The costly rows, at least 3 seeds: TQC, and replay mode with Gaussian exploration only.
+    assert (
+        rows["TQC"] == 3 * 3 and rows[("replay", "gaussian")] == 7 * 3 * 3 and ("replay", "epsilon_greedy") not in rows
+    )
+    assert {spec.steps for spec in specs} == {100_000}
+    assert len(build_grid("thesis", seeds=2)) == (7 * 2 + 7 + 3) * 3 * 2  # --seeds: every row alike
