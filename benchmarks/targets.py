@@ -2,6 +2,7 @@
 
     python -m benchmarks.targets                       # the table, from the runs on file
     python -m benchmarks.targets --missing             # the benchmarks.learning commands still to run
+    python -m benchmarks.targets --methods CAI CAI-var # the rows of some variants (the docs' pages)
 
 Reads ``benchmarks/results/tuned-thesis-mode.jsonl`` (written by ``python -m benchmarks.learning
 --methods M --tasks T --seeds 10 --steps 100000 --out ...``) and keeps, for every variant and
@@ -93,11 +94,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", type=Path, default=RUNS)
     parser.add_argument("--missing", action="store_true", help="print the commands for the runs not on file")
+    parser.add_argument("--methods", nargs="+", default=list(THESIS_METHODS), choices=list(THESIS_METHODS))
     args = parser.parse_args()
     records = load(args.runs)
     if args.missing:
         for task in THESIS_TASKS:
-            for method in THESIS_METHODS:
+            for method in args.methods:
                 if len(shipped_runs(records, method, task)) < len(SEEDS):
                     print(
                         f"python -m benchmarks.learning --methods {method} --tasks {task} --seeds 10 "
@@ -108,7 +110,7 @@ def main() -> None:
     print("| task | variant | final score, mean ± std | worse than random (or diverged) | solved | targets |")
     print("| --- | --- | --- | --- | --- | --- |")
     for task in THESIS_TASKS:
-        for method in THESIS_METHODS:
+        for method in args.methods:
             runs = shipped_runs(records, method, task)
             if not runs:
                 print(f"| {task} | {method} | not run | | | |")

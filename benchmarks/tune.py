@@ -271,7 +271,7 @@ def validate(
 ) -> tuple[int | str, dict[int | str, float]]:
     """Train the study's ``top`` best trials (and the queued shipped settings) again on other tuning
     seeds, ``benchmarks.learning``'s protocol (10 greedy episodes), and choose the trial with the best
-    mean final score: one tuning seed per trial favours the lucky trial (README). The runs are kept in
+    mean final score: one tuning seed per trial favours the lucky trial (docs/benchmarks.md). The runs are kept in
     ``benchmarks/studies/MODE/ALGO__TASK.validation.jsonl`` (a finished run is not run again) and the
     choice in the study's user attribute ``validation``, which :func:`apply_best` then follows.
 

@@ -2,7 +2,7 @@
 
     python -m benchmarks.wire_figure --steps 30000 --out docs/wire_fitting_q.png
 
-Trains Wire Fitting in thesis mode on ThesisCartPole-v0 (survival reward, see README), then
+Trains Wire Fitting in thesis mode on ThesisCartPole-v0 (survival reward, see docs/wire_fitting.md), then
 draws, for one start state, each wire (a_i(s), q_i(s)) and the interpolation Q(s, a) over a
 dense grid of actions. The greedy action, the best wire's, is marked. The PNG is written
 atomically (to a temporary file, then renamed).

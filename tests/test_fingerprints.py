@@ -30,7 +30,7 @@ FILE = Path(__file__).with_name("fingerprints.json")
 STEPS = 2000
 
 VARIANTS: dict[str, tuple[type, dict[str, Any]]] = {
-    "wf": (WireFitting, {"learning_rate": 1e-3}),  # its preset's 0.01 runs away on this task (README)
+    "wf": (WireFitting, {"learning_rate": 1e-3}),  # its preset's 0.01 runs away on this task (docs/wire_fitting.md)
     "adhdp": (ADHDP, {}),
     "adhdp-delayed": (ADHDP, {"actor_update_probability": DelayedActorUpdates()}),
     "ia": (InterpolatingActors, {"actor_rule": "normalized"}),  # eq. 3.7, recorded when it was the default

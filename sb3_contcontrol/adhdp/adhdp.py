@@ -30,7 +30,7 @@ class ADHDP(ThesisOffPolicyAlgorithm):
     layer is the policy's ``actor_output``: ``"tanh"`` by default (as DDPG's), or the thesis's
     ``"linear"`` (``policy_kwargs=dict(actor_output="linear")``), whose output can drift outside
     the action range, where the critic has never seen an action: the divergence the thesis
-    describes, and on the tracking task a collapse to a corner action (the README's ladder).
+    describes, and on the tracking task a collapse to a corner action (the ladder in docs/adhdp.md).
     For a linear actor, where the gradient is taken is ``actor_gradient``:
 
     - ``"raw"`` (the thesis): ∂Q/∂a at A(s) itself.

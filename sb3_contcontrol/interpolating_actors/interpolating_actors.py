@@ -27,7 +27,7 @@ class InterpolatingActors(ADHDP):
       θ_A ← θ_A + β Σ_j (target_scaled_j - f(y_j)) f'(y_j) ∂y_j/∂θ_A, which pulls Σ_j f(y_j) toward 1
     - actor, ``actor_rule="gradient"`` (eq. 3.6, the default): gradient ascent on Q(s, A(s)) through the
       normalisation. It is the default because it learns where eq. 3.7 does not: with every other default,
-      on the cart pole's failure signal, 1000 balanced steps on seeds 0-2 against eq. 3.7's 128 (README,
+      on the cart pole's failure signal, 1000 balanced steps on seeds 0-2 against eq. 3.7's 128 (docs/benchmarks.md,
       "The plain constructor"); the thesis-mode studies chose eq. 3.6 on both tracking tasks too.
 
     The number of points per dimension and f are the policy's:

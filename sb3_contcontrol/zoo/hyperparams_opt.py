@@ -2,7 +2,7 @@
 
 A sampler suggests raw values (``trial.suggest_*``) and returns ``convert_params(trial.params)``;
 the converter turns a trial's raw values into constructor keywords, which is what rl-zoo3's
-``--trial-id`` uses to train from a finished trial. The search spaces (README, "With rl-zoo3"):
+``--trial-id`` uses to train from a finished trial. The search spaces (docs/zoo.md):
 
 every method
     α (``learning_rate``), log-uniform; thesis mode [1e-3, 0.1] (plain SGD), replay mode
@@ -13,7 +13,7 @@ every method
     ``exploration_fraction`` in [0.1, 1] (ε decays exponentially from 1)
     ``net_arch``: one of [32], [64], [128], [64, 64] (thesis mode) or [64, 64], [256, 256],
     [400, 300] (replay mode)
-    ``reward_scale`` log-uniform in [0.1, 300] (the value scale, see README)
+    ``reward_scale`` log-uniform in [0.1, 300] (the value scale, see docs/common.md)
     replay mode: ``batch_size`` 2^5 .. 2^9, ``tau`` log-uniform in [0.001, 0.05], the hidden
     units' ``activation_fn`` tanh or relu (thesis mode keeps the file's, tanh in every shipped file)
 the methods with an actor (all but Wire Fitting)

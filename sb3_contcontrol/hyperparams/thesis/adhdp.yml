@@ -1,5 +1,5 @@
 # Thesis mode (online SGD, one update per step, no replay, no target networks): ADHDP (adhdp; adhdp-delayed.yml is the delayed version).
-# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
+# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see docs/benchmarks.md).
 
 ThesisTracking-v0:
   # Tuned: study thesis__adhdp__ThesisTracking-v0 (benchmarks/studies/thesis/adhdp__ThesisTracking-v0.log),

@@ -1,5 +1,5 @@
 # Thesis mode (online SGD, one update per step, no replay, no target networks): CACLA+Var (cai-var).
-# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
+# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see docs/benchmarks.md).
 
 ThesisTracking-v0:
   # Tuned: study thesis__cai-var__ThesisTracking-v0 (benchmarks/studies/thesis/cai-var__ThesisTracking-v0.log),

@@ -1,5 +1,5 @@
 # Thesis mode (online SGD, one update per step, no replay, no target networks): Interpolating Actors delayed (ia-delayed).
-# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see README).
+# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see docs/benchmarks.md).
 
 ThesisTracking-v0:
   # Study thesis__ia-delayed__ThesisTracking-v0 (benchmarks/studies/thesis/ia-delayed__ThesisTracking-v0.log), 25 trials: these settings (outside
