@@ -178,6 +178,26 @@ def test_the_actor_output_is_tanh_by_default_and_linear_by_name():
         ADHDP("MlpPolicy", "ThesisCartPole-v0", policy_kwargs={"actor_output": "sigmoid"})
 
 
+def test_hidden_units_are_tanh_in_thesis_mode_and_relu_in_replay_mode_unless_named(tmp_path):
+    from torch import nn
+
+    from sb3_contcontrol import InterpolatingActors
+
+    def units(model):
+        return {type(layer) for layer in model.actor.modules()} & {nn.ReLU, nn.Tanh}
+
+    assert ADHDP("MlpPolicy", "ThesisTracking-v0").policy.activation_fn is nn.ReLU
+    assert units(ADHDP("MlpPolicy", "ThesisTracking-v0")) == {nn.ReLU, nn.Tanh}  # tanh: the output layer
+    assert ADHDP("MlpPolicy", "ThesisTracking-v0", **ADHDP.presets["thesis"]).policy.activation_fn is nn.Tanh
+    named = {"activation_fn": nn.Tanh}
+    model = ADHDP("MlpPolicy", "ThesisTracking-v0", policy_kwargs=named)
+    assert model.policy.activation_fn is nn.Tanh and named == {"activation_fn": nn.Tanh}  # the user's dict untouched
+    assert InterpolatingActors("MlpPolicy", "ThesisTracking-v0").policy.activation_fn is nn.Tanh
+    relu = ADHDP("MlpPolicy", "ThesisTracking-v0")
+    relu.save(tmp_path / "relu")
+    assert ADHDP.load(tmp_path / "relu").policy.activation_fn is nn.ReLU
+
+
 def test_each_update_is_counted():
     model = online_model(ADHDP)
     for _ in range(3):

@@ -86,7 +86,8 @@ EXTRAS: dict[str, tuple[str, dict[str, Any], bool]] = {
 REPLAY = {"online": False, "learning_starts": 100, "batch_size": 32, "tau": 0.005, "learning_rate": 1e-3}
 REPLAY_CASES: dict[str, tuple[str, dict[str, Any], bool]] = {
     "replay/wf": ("wf", REPLAY, False),
-    "replay/adhdp": ("adhdp", REPLAY, False),
+    # ADHDP's replay cases were recorded with tanh hidden units, replay mode's default then (ReLU now).
+    "replay/adhdp": ("adhdp", {**REPLAY, "policy_kwargs": {"net_arch": [64], "activation_fn": th.nn.Tanh}}, False),
     "replay/ia": ("ia", REPLAY, False),
     "replay/ia-gradient-rule": ("ia", {**REPLAY, "actor_rule": "gradient"}, False),
     "replay/cai-var": ("cai-var", REPLAY, False),
@@ -97,12 +98,20 @@ REPLAY_CASES: dict[str, tuple[str, dict[str, Any], bool]] = {
     ),
     "replay/adhdp-linear-actor-clipped-gradient": (
         "adhdp",
-        {**REPLAY, "policy_kwargs": {"net_arch": [64], "actor_output": "linear"}, "actor_gradient": "clipped"},
+        {
+            **REPLAY,
+            "policy_kwargs": {"net_arch": [64], "actor_output": "linear", "activation_fn": th.nn.Tanh},
+            "actor_gradient": "clipped",
+        },
         False,
     ),
     "replay/adhdp-linear-actor-straight-through": (
         "adhdp",
-        {**REPLAY, "policy_kwargs": {"net_arch": [64], "actor_output": "linear"}, "actor_gradient": "straight_through"},
+        {
+            **REPLAY,
+            "policy_kwargs": {"net_arch": [64], "actor_output": "linear", "activation_fn": th.nn.Tanh},
+            "actor_gradient": "straight_through",
+        },
         False,
     ),
     "replay/ia-square-5-points": (

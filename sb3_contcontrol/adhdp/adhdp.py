@@ -7,6 +7,7 @@ import torch as th
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from stable_baselines3.common.utils import polyak_update
+from torch import nn
 from torch.nn import functional as F
 
 from sb3_contcontrol.adhdp.policies import ADHDPPolicy, MlpPolicy
@@ -42,6 +43,12 @@ class ADHDP(ThesisOffPolicyAlgorithm):
     The thesis's remedy, the *delayed* version, updates the actor with a probability that grows
     over the run: ``ADHDP(..., actor_update_probability="delayed")``.
 
+    Hidden units: in thesis mode tanh, the thesis's sigmoidal networks; in replay mode ReLU, as
+    DDPG's, unless ``policy_kwargs`` names an ``activation_fn`` (``replay_activation_fn``). With
+    DDPG's units replay-mode ADHDP learns what DDPG learns (the ladder's rung A), and the plain
+    constructor balances the cart pole where tanh units leave it near 200 steps on some seeds
+    (docs/benchmarks.md, "The plain constructor").
+
     Its constructor is :class:`~sb3_contcontrol.common.off_policy.ThesisOffPolicyAlgorithm`'s,
     with the defaults below. Presets: ``ADHDP("MlpPolicy", env, **ADHDP.presets["thesis"])``
     or ``["replay"]``.
@@ -71,6 +78,8 @@ class ADHDP(ThesisOffPolicyAlgorithm):
         "thesis": {**THESIS_MODE, "learning_rate": 0.01},
         "replay": {**REPLAY_MODE, "learning_rate": 1e-3},
     }
+    # The hidden units in replay mode when policy_kwargs gives none (None: the policy's own, tanh).
+    replay_activation_fn: ClassVar[type[nn.Module] | None] = nn.ReLU
     policy: ADHDPPolicy
 
     def __init__(
@@ -86,6 +95,8 @@ class ADHDP(ThesisOffPolicyAlgorithm):
             raise ValueError(f"actor_gradient={actor_gradient!r} is unknown: expected one of {ACTOR_GRADIENTS}")
         super().__init__(policy, env, learning_rate, _init_setup_model=False, **kwargs)
         self.actor_gradient = actor_gradient
+        if not self.online and self.replay_activation_fn is not None:
+            self.policy_kwargs = {"activation_fn": self.replay_activation_fn, **self.policy_kwargs}
         if _init_setup_model:
             self._setup_model()
 

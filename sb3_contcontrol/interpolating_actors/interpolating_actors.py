@@ -48,6 +48,7 @@ class InterpolatingActors(ADHDP):
 
     policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": MlpPolicy}
     presets: ClassVar[dict[str, dict[str, Any]]] = ADHDP.presets
+    replay_activation_fn = None  # tanh hidden units in both modes (the plain constructor learns with them)
     policy: InterpolatingActorsPolicy
     actor: InterpolatingActor
 
