@@ -21,8 +21,9 @@ import numpy as np
 from benchmarks.learning import append, key, load, planned_key, run_one
 
 RESULTS = Path(__file__).parent / "results"
+# Every rung names its hidden units: replay mode's ADHDP now defaults to ReLU, the rungs B and C ran with tanh.
 RELU_TANH = "dict(net_arch=[64, 64], activation_fn=nn.ReLU, actor_output_activation=nn.Tanh)"
-TANH_TANH = "dict(net_arch=[64, 64], actor_output_activation=nn.Tanh)"
+TANH_TANH = "dict(net_arch=[64, 64], activation_fn=nn.Tanh, actor_output_activation=nn.Tanh)"
 
 
 class Rung(NamedTuple):
@@ -32,7 +33,7 @@ class Rung(NamedTuple):
     overrides: dict
 
 
-LINEAR = "dict(net_arch=[64, 64], actor_output='linear')"
+LINEAR = "dict(net_arch=[64, 64], activation_fn=nn.Tanh, actor_output='linear')"
 
 
 def linear(**changes: object) -> dict:
@@ -48,7 +49,7 @@ RUNGS = (
         "B-256",
         "B, with 256 + 256 hidden units",
         "ADHDP",
-        {"policy_kwargs": "dict(net_arch=[256, 256], actor_output_activation=nn.Tanh)"},
+        {"policy_kwargs": "dict(net_arch=[256, 256], activation_fn=nn.Tanh, actor_output_activation=nn.Tanh)"},
     ),  # fmt: skip
     Rung("C", "B, with a linear actor output (the thesis's ADHDP)", "ADHDP", linear()),
     Rung(
