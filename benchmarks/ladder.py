@@ -34,6 +34,9 @@ class Rung(NamedTuple):
 
 
 LINEAR = "dict(net_arch=[64, 64], activation_fn=nn.Tanh, actor_output='linear')"
+TANH = {"policy_kwargs": TANH_TANH}
+NO_TARGET = {"tau": None}
+ONLINE = {"buffer_size": 1, "batch_size": 1, "learning_starts": 0}
 
 
 def linear(**changes: object) -> dict:
@@ -67,6 +70,20 @@ RUNGS = (
     Rung("C-batch", "C, minibatches of 256", "ADHDP", linear(batch_size=256)),
     Rung("C-beta", "C, actor rate β = α / 10", "ADHDP", linear(actor_learning_rate=0.0001)),
     Rung("C-scale", "C, rewards scaled by 0.1", "ADHDP", linear(reward_scale=0.1)),
+    # Toward thesis mode from B, one change a rung: which of replay mode's parts keeps ADHDP learning.
+    Rung(
+        "D",
+        "B, no target networks (τ = None): the target bootstraps from the critic itself",
+        "ADHDP",
+        {**TANH, **NO_TARGET},
+    ),
+    Rung(
+        "E",
+        "D, no replay: one update a step from that step's transition (buffer and minibatch of 1), Adam kept",
+        "ADHDP",
+        {**TANH, **NO_TARGET, **ONLINE},
+    ),
+    Rung("E-relu", "E, with DDPG's ReLU hidden units", "ADHDP", {"policy_kwargs": RELU_TANH, **NO_TARGET, **ONLINE}),
 )
 TASK = "ThesisTracking-v0"
 
