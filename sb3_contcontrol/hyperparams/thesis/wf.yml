@@ -22,22 +22,22 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   # Tuned: study thesis__wf__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/wf__ThesisTrackingObstacle-v0.log),
-  # trial 19 of 24, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
-  # (the top trial on seed 100 alone: 21); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos wf --tasks ThesisTrackingObstacle-v0
+  # trial 22 of 24, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
+  # (the top trial on seed 100 alone: 21); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos wf --tasks ThesisTrackingObstacle-v0
   # Command: python -m benchmarks.tune --mode thesis --algos wf --tasks ThesisTrackingObstacle-v0 --trials 24
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.8278
-  exploration_std: 0.198
-  learning_rate: lin_0.01257
-  reward_scale: 0.7212
-  advantage_scaling: 0.6376
+  gamma: 0.8257
+  exploration_std: 0.2477
+  learning_rate: lin_0.01612
+  reward_scale: 0.6895
+  advantage_scaling: 0.5878
   online_target_tau: null
-  policy_kwargs: "dict(net_arch=[64], n_wires=8, smoothing=0.1644, relative_smoothing=False)"
+  policy_kwargs: "dict(net_arch=[64], n_wires=8, smoothing=0.1422, relative_smoothing=False)"
 
 ThesisCartPole-v0:
   # Tuned: study thesis__wf__ThesisCartPole-v0 (benchmarks/studies/thesis/wf__ThesisCartPole-v0.log),
