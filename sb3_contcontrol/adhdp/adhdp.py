@@ -43,8 +43,8 @@ class ADHDP(ThesisOffPolicyAlgorithm):
     The thesis's remedy, the *delayed* version, updates the actor with a probability that grows
     over the run: ``ADHDP(..., actor_update_probability="delayed")``.
 
-    Hidden units: in thesis mode tanh, the thesis's sigmoidal networks; in replay mode ReLU, as
-    DDPG's, unless ``policy_kwargs`` names an ``activation_fn`` (``replay_activation_fn``). With
+    Hidden units: in thesis mode tanh (our reading of the thesis, whose copy names none); in
+    replay mode ReLU, as DDPG's, unless ``policy_kwargs`` names an ``activation_fn`` (``replay_activation_fn``). With
     DDPG's units replay-mode ADHDP learns what DDPG learns (the ladder's rung A), and the plain
     constructor balances the cart pole where tanh units leave it near 200 steps on some seeds
     (docs/benchmarks.md, "The plain constructor").

@@ -167,7 +167,7 @@ class ThesisPolicy(BasePolicy):
 
     :param observation_space: the observation space
     :param action_space: the (Box) action space
-    :param activation_fn: activation after each hidden layer (the thesis's networks are sigmoidal: tanh)
+    :param activation_fn: activation after each hidden layer (tanh: our reading of the thesis, which names none)
     :param use_target_networks: keep Polyak-averaged target copies for bootstrapping (replay mode)
     :param features_extractor_class: features extractor to use
     :param features_extractor_kwargs: keyword arguments for the features extractor
@@ -252,7 +252,7 @@ class ActorCriticPolicy(ThesisPolicy):
     :param action_space: the (Box) action space
     :param lr_schedule: learning-rate schedule of the optimizers (the algorithm sets each one's rate)
     :param net_arch: hidden sizes, a list for both networks or a dict with ``pi`` and the critic's key
-    :param activation_fn: activation after each hidden layer (the thesis's networks are sigmoidal: tanh)
+    :param activation_fn: activation after each hidden layer (tanh: our reading of the thesis, which names none)
     :param actor_output_activation: optional module class on the actor's output (e.g. ``nn.Tanh``)
     :param use_target_networks: keep Polyak-averaged target copies for bootstrapping (replay mode)
     :param features_extractor_class: features extractor to use
