@@ -6,7 +6,11 @@ ThesisTracking-v0:
   # trial 22 of 24, tuning seed 100, values to 4 digits.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
   # (the top trial on seed 100 alone: 21); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos adhdp --tasks ThesisTracking-v0
+  # (On seeds 101-106, --validate 4: these settings -1.56, every other top trial -1.59 to -4.11, each collapsing on 1 to 4 seeds.)
   # Command: python -m benchmarks.tune --mode thesis --algos adhdp --tasks ThesisTracking-v0 --trials 24
+  # ReLU hidden units instead of tanh (not in the search space): on tuning seeds 101-106 -0.24 to -0.33 per step,
+  # no seed collapsing (tanh: 1 of 6); python -m benchmarks.learning --methods ADHDP --tasks ThesisTracking-v0
+  # --first-seed 101 --seeds 6 --set policy_kwargs='"dict(net_arch=[64], activation_fn=nn.ReLU)"' (docs/adhdp.md).
   policy: MlpPolicy
   online: true
   learning_starts: 0
@@ -17,7 +21,7 @@ ThesisTracking-v0:
   learning_rate: 0.09674
   actor_learning_rate: 0.02496
   reward_scale: 0.1093
-  policy_kwargs: "dict(net_arch=[64])"
+  policy_kwargs: "dict(net_arch=[64], activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
   # Tuned: study thesis__adhdp__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/adhdp__ThesisTrackingObstacle-v0.log),
