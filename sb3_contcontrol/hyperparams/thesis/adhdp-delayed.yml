@@ -6,7 +6,12 @@ ThesisTracking-v0:
   # trial 18 of 25, tuning seed 100, values to 4 digits.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
   # (the top trial on seed 100 alone: 21); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos adhdp-delayed --tasks ThesisTracking-v0
+  # (On seeds 101-106, --validate 4: these settings -0.45, the other top trials -0.49 to -1.90.)
   # Command: python -m benchmarks.tune --mode thesis --algos adhdp-delayed --tasks ThesisTracking-v0 --trials 24
+  # One layer of 64 ReLU hidden units instead of 64 + 64 tanh (not in the search space): on tuning seeds 101-106
+  # -0.34 to -0.42 per step (mean -0.37; the trial's network -0.45); python -m benchmarks.learning --methods
+  # ADHDP-delayed --tasks ThesisTracking-v0 --first-seed 101 --seeds 6
+  # --set policy_kwargs='"dict(net_arch=[64], activation_fn=nn.ReLU)"' (docs/adhdp.md).
   policy: MlpPolicy
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
@@ -18,7 +23,7 @@ ThesisTracking-v0:
   learning_rate: lin_0.02835
   actor_learning_rate: lin_0.0002946
   reward_scale: 0.6176
-  policy_kwargs: "dict(net_arch=[64, 64])"
+  policy_kwargs: "dict(net_arch=[64], activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
   # Tuned: study thesis__adhdp-delayed__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/adhdp-delayed__ThesisTrackingObstacle-v0.log),
