@@ -30,7 +30,11 @@ ThesisTrackingObstacle-v0:
   # trial 8 of 25, tuning seed 100, values to 4 digits.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
   # (the top trial on seed 100 alone: 15); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0
+  # (On seeds 101-106, --validate 4: these settings -3.79, the other top trials -3.92 to -4.30.)
   # Command: python -m benchmarks.tune --mode thesis --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0 --trials 24
+  # ReLU hidden units instead of tanh (not in the search space): on tuning seeds 101-106 -2.20 to -3.50 per step
+  # (mean -2.56; tanh -3.79); python -m benchmarks.learning --methods ADHDP-delayed --tasks ThesisTrackingObstacle-v0
+  # --first-seed 101 --seeds 6 --set policy_kwargs='"dict(net_arch=[64], activation_fn=nn.ReLU)"' (docs/adhdp.md).
   policy: MlpPolicy
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
@@ -42,7 +46,7 @@ ThesisTrackingObstacle-v0:
   learning_rate: lin_0.04983
   actor_learning_rate: lin_0.001033
   reward_scale: 0.1185
-  policy_kwargs: "dict(net_arch=[64])"
+  policy_kwargs: "dict(net_arch=[64], activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
   # Tuned: study thesis__adhdp-delayed__ThesisCartPole-v0 (benchmarks/studies/thesis/adhdp-delayed__ThesisCartPole-v0.log),
