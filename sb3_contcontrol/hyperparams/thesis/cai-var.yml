@@ -35,8 +35,10 @@ ThesisTrackingObstacle-v0:
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisCartPole-v0:
-  # Study thesis__cai-var__ThesisCartPole-v0 (benchmarks/studies/thesis/cai-var__ThesisCartPole-v0.log): its best trial of 25
-  # (trial 3, tuning seed 100) is these settings, queued first; kept as they are.
+  # Study thesis__cai-var__ThesisCartPole-v0 (benchmarks/studies/thesis/cai-var__ThesisCartPole-v0.log): its chosen trial of 25
+  # (trial 3) is these settings, queued first; kept as they are.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
+  # (the top trial on seed 100 alone: 3); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos cai-var --tasks ThesisCartPole-v0
   # Command: python -m benchmarks.tune --mode thesis --algos cai-var --tasks ThesisCartPole-v0 --trials 24
   policy: MlpPolicy
   variance: true  # CACLA+Var

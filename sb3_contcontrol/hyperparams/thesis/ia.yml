@@ -23,8 +23,8 @@ ThesisTracking-v0:
 ThesisTrackingObstacle-v0:
   # Tuned: study thesis__ia__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/ia__ThesisTrackingObstacle-v0.log),
   # trial 20 of 24, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
-  # (the top trial on seed 100 alone: 20); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos ia --tasks ThesisTrackingObstacle-v0
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
+  # (the top trial on seed 100 alone: 20); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos ia --tasks ThesisTrackingObstacle-v0
   # Command: python -m benchmarks.tune --mode thesis --algos ia --tasks ThesisTrackingObstacle-v0 --trials 24
   policy: MlpPolicy
   actor_rule: gradient

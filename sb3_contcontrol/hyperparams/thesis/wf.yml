@@ -4,8 +4,8 @@
 ThesisTracking-v0:
   # Tuned: study thesis__wf__ThesisTracking-v0 (benchmarks/studies/thesis/wf__ThesisTracking-v0.log),
   # trial 19 of 24, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
-  # (the top trial on seed 100 alone: 19); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos wf --tasks ThesisTracking-v0
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
+  # (the top trial on seed 100 alone: 19); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos wf --tasks ThesisTracking-v0
   # Command: python -m benchmarks.tune --mode thesis --algos wf --tasks ThesisTracking-v0 --trials 24
   policy: MlpPolicy
   online: true
