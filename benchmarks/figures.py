@@ -92,12 +92,13 @@ def learning_curves(task: str, runs: list[dict[str, Any]], out: Path) -> None:
         (title, sorted(label for label in by_label if label.split()[0] in methods)) for title, methods in PANELS.items()
     ]
     panels = [(title, labels) for title, labels in panels if labels] or [("baselines", [])]
-    with_cpu = all(curve_arrays(group)[2] is not None for group in by_label.values())
+    arrays = {label: curve_arrays(group) for label, group in by_label.items()}
+    with_cpu = all(cpu is not None for _, _, cpu in arrays.values())
     rows = 2 if with_cpu else 1  # runs saved before the CPU column have the steps row only
     fig, axes = plt.subplots(rows, len(panels), figsize=(3.6 * len(panels), 3.3 * rows), dpi=110, squeeze=False)
     for column, (title, labels) in enumerate(panels):
         for label in labels + baselines:
-            steps, scores, cpu = curve_arrays(by_label[label])
+            steps, scores, cpu = arrays[label]
             median, low, high = statistics.curve_band(scores)
             style = {"color": color(label), "linestyle": linestyle(label), "linewidth": 1.3}
             for row, x in ((0, steps), (1, cpu))[:rows]:

@@ -44,10 +44,9 @@ class ADHDP(ThesisOffPolicyAlgorithm):
     over the run: ``ADHDP(..., actor_update_probability="delayed")``.
 
     Hidden units: in thesis mode tanh (our reading of the thesis, whose copy names none); in
-    replay mode ReLU, as DDPG's, unless ``policy_kwargs`` names an ``activation_fn`` (``replay_activation_fn``). With
-    DDPG's units replay-mode ADHDP learns what DDPG learns (the ladder's rung A), and the plain
-    constructor balances the cart pole where tanh units leave it near 200 steps on some seeds
-    (docs/benchmarks.md, "The plain constructor").
+    replay mode ReLU, as DDPG's, unless ``policy_kwargs`` names an ``activation_fn``
+    (``replay_activation_fn``): with DDPG's units replay-mode ADHDP learns what DDPG learns (the
+    ladder's rung A in docs/adhdp.md).
 
     Its constructor is :class:`~sb3_contcontrol.common.off_policy.ThesisOffPolicyAlgorithm`'s,
     with the defaults below. Presets: ``ADHDP("MlpPolicy", env, **ADHDP.presets["thesis"])``
