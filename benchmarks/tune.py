@@ -151,24 +151,13 @@ def _yaml_value(value: Any) -> str:
     return str(value)
 
 
-def _policy_kwargs_text(policy_kwargs: dict[str, Any]) -> str:
-    def literal(value: Any) -> str:
-        if isinstance(value, type):
-            return f"nn.{value.__name__}"
-        if isinstance(value, float):
-            return f"{value:.4g}"
-        return repr(value)
-
-    return '"dict(' + ", ".join(f"{key}={literal(value)}" for key, value in policy_kwargs.items()) + ')"'
-
-
 def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None = None) -> str:
     """Write a finished study's best trial into the shipped file's entry for ``task`` (values to 4
     significant digits), marked with the study; when the best trial is the queued shipped settings,
     only the mark changes (the study kept them). The entry's other keys and comments stay."""
     import optuna
 
-    from sb3_contcontrol.zoo.config import config_file
+    from sb3_contcontrol.zoo.config import config_file, policy_kwargs_text
     from sb3_contcontrol.zoo.hyperparams_opt import convert_params
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
@@ -227,7 +216,7 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
         index = {line.split(":")[0].strip(): i for i, line in enumerate(body) if line.startswith("  ") and not
                  line.startswith("    ") and ":" in line}  # fmt: skip
         new_lines = {key: f"  {key}: {_yaml_value(value)}" for key, value in values.items()}
-        new_lines["policy_kwargs"] = f"  policy_kwargs: {_policy_kwargs_text(policy_kwargs)}"
+        new_lines["policy_kwargs"] = f'  policy_kwargs: "{policy_kwargs_text(policy_kwargs, ".4g")}"'
         for key, line in new_lines.items():
             if key in index:
                 body[index[key]] = line

@@ -142,8 +142,10 @@ def test_a_tiny_study_tunes_and_its_trial_trains(in_tmp):
     )
     assert list((in_tmp / "logs" / "ia").glob("report_ThesisTracking-v0_*.csv"))  # the zoo's report
     for trial_id, number in (("0", 0), ("best", study.best_trial.number)):  # the zoo itself skips trial 0
-        zoo("train", "--algo", "ia", "--env", "ThesisTracking-v0", "-n", 200, "--eval-freq", -1, "--storage", storage,
-            "--study-name", "tiny", "--trial-id", trial_id, "-params", "learning_starts:5")  # fmt: skip
+        # fmt: off
+        zoo("train", "--algo", "ia", "--env", "ThesisTracking-v0", "-n", 200, "--eval-freq", -1, "--seed", 100,
+            "--storage", storage, "--study-name", "tiny", "--trial-id", trial_id, "-params", "learning_starts:5")
+        # fmt: on
         saved = max((in_tmp / "logs" / "ia").glob("ThesisTracking-v0_*/ThesisTracking-v0.zip"), key=os.path.getmtime)
         model = InterpolatingActors.load(saved)
         assert model.gamma == pytest.approx(1 - study.trials[number].params["one_minus_gamma"])
@@ -197,8 +199,21 @@ def test_a_warm_start_refuses_what_a_trial_would_change():
     with pytest.raises(ValueError, match="actor_learning_rate"):
         shipped_params(entry, "cai")
     with pytest.raises(ValueError, match="activation_fn"):
-        relu = {**entry, "actor_learning_rate": None, "policy_kwargs": "dict(net_arch=[64], activation_fn=nn.ReLU)"}
-        shipped_params(relu, "cai")
+        elu = {**entry, "actor_learning_rate": None, "policy_kwargs": "dict(net_arch=[64], activation_fn=nn.ELU)"}
+        shipped_params(elu, "cai")
+
+
+def test_a_warm_start_keeps_the_files_hidden_units():
+    from torch import nn
+
+    entry = {"learning_rate": 0.03, "gamma": 0.9, "exploration_std": 0.1, "policy_kwargs": "dict(net_arch=[64])"}
+    relu = {**entry, "policy_kwargs": "dict(net_arch=[64], activation_fn=nn.ReLU)"}
+    assert shipped_params(relu, "cai")["activation_fn"] == "relu"
+    assert shipped_params(entry, "cai")["activation_fn"] == "tanh"  # the policy's default
+    assert convert_params(shipped_params(relu, "cai"))["policy_kwargs"]["activation_fn"] is nn.ReLU
+    replay = {**entry, "online": False, "batch_size": 64, "tau": 0.005, "policy_kwargs": "dict(net_arch=[64, 64])"}
+    assert shipped_params(replay, "adhdp", online=False)["activation_fn"] == "relu"  # ADHDP's replay-mode units
+    assert shipped_params(replay, "cai", online=False)["activation_fn"] == "tanh"
 
 
 # ---- one source of truth --------------------------------------------------------------------

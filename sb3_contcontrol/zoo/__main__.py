@@ -20,7 +20,7 @@ import sys
 from rl_zoo3.utils import ALGOS, StoreDict
 
 from sb3_contcontrol.zoo import ALGORITHMS, THESIS_ALGOS, ConfigError, build_model, register
-from sb3_contcontrol.zoo.config import MODES, config_file, load_entry
+from sb3_contcontrol.zoo.config import MODES, config_file, load_entry, policy_kwargs_text
 
 SCRIPTS = ("train", "enjoy", "record_video")
 USAGE = f"usage: python -m sb3_contcontrol.zoo {{{','.join(SCRIPTS)}}} [rl-zoo3's options]"
@@ -86,7 +86,10 @@ def trial_hyperparams(storage: str, study_name: str, trial_id: str, algo: str) -
         trial = study.best_trial if trial_id == "best" else study.trials[int(trial_id)]
     except (KeyError, ValueError, IndexError) as error:
         raise ConfigError(f"--trial-id {trial_id!r} of study {study_name!r}: {error}") from error
-    return HYPERPARAMS_CONVERTER[algo](trial.params)
+    hyperparams = HYPERPARAMS_CONVERTER[algo](trial.params)
+    if isinstance(hyperparams.get("policy_kwargs"), dict):  # as text, which the zoo's -params evaluates
+        hyperparams["policy_kwargs"] = policy_kwargs_text(hyperparams["policy_kwargs"])
+    return hyperparams
 
 
 def train(argv: list[str]) -> None:

@@ -111,6 +111,24 @@ def parse_policy_kwargs(text: str | dict[str, Any], where: str) -> dict[str, Any
     return value
 
 
+def policy_kwargs_text(policy_kwargs: dict[str, Any], float_format: str = "r") -> str:
+    """The inverse of :func:`parse_policy_kwargs`: ``dict(...)`` text, classes written as ``nn.*``.
+
+    :param policy_kwargs: the keywords (``activation_fn`` a class of ``torch.nn``)
+    :param float_format: how floats are written (``"r"``: exactly; ``".4g"``: to 4 digits)
+    :return: the text that rl-zoo3 (and :func:`parse_policy_kwargs`) read back
+    """
+
+    def literal(value: Any) -> str:
+        if isinstance(value, type):
+            return f"nn.{value.__name__}"
+        if isinstance(value, float):
+            return format(value, float_format) if float_format != "r" else repr(value)
+        return repr(value)
+
+    return "dict(" + ", ".join(f"{key}={literal(value)}" for key, value in policy_kwargs.items()) + ")"
+
+
 def _literal(node: ast.AST) -> Any:
     from torch import nn
 

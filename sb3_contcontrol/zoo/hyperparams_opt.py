@@ -14,8 +14,8 @@ every method
     ``net_arch``: one of [32], [64], [128], [64, 64] (thesis mode) or [64, 64], [256, 256],
     [400, 300] (replay mode)
     ``reward_scale`` log-uniform in [0.1, 300] (the value scale, see docs/common.md)
-    replay mode: ``batch_size`` 2^5 .. 2^9, ``tau`` log-uniform in [0.001, 0.05], the hidden
-    units' ``activation_fn`` tanh or relu (thesis mode keeps the file's, tanh in every shipped file)
+    the hidden units' ``activation_fn`` tanh or relu
+    replay mode: ``batch_size`` 2^5 .. 2^9, ``tau`` log-uniform in [0.001, 0.05]
 the methods with an actor (all but Wire Fitting)
     β/α (``actor_rate_ratio``) log-uniform in [0.01, 1]; β follows α's schedule
 CACLA+Var
@@ -101,10 +101,10 @@ def sample_params(
         trial.suggest_float("exploration_fraction", 0.1, 1.0)
     trial.suggest_categorical("net_arch", list(THESIS_NET_ARCHS if online else REPLAY_NET_ARCHS))
     trial.suggest_float("reward_scale", 0.1, 300.0, log=True)
+    trial.suggest_categorical("activation_fn", list(ACTIVATIONS))
     if not online:
         trial.suggest_int("batch_size_pow", 5, 9)
         trial.suggest_float("tau", 0.001, 0.05, log=True)
-        trial.suggest_categorical("activation_fn", list(ACTIVATIONS))
     if algo == "cai-var":
         trial.suggest_float("variance_rate", 1e-4, 0.1, log=True)
     if algo == "wf":
@@ -196,19 +196,20 @@ def shipped_params(
         raise ValueError(f"net_arch={policy_defaults.get('net_arch')!r} is not one of {list(NET_ARCHS.values())}")
     params["net_arch"] = arch
     params["reward_scale"] = float(defaults["reward_scale"])
-    policy_keys = {"net_arch"}
+    names = {getattr(nn, name): key for key, name in ACTIVATIONS.items()}
+    activation = policy_defaults["activation_fn"]
+    if "activation_fn" not in policy_kwargs and not online and getattr(algorithm, "replay_activation_fn", None):
+        activation = algorithm.replay_activation_fn  # the algorithm's replay-mode units (ADHDP: ReLU)
+    if activation not in names:
+        raise ValueError(f"activation_fn={activation!r} is not one of {list(ACTIVATIONS)}")
+    params["activation_fn"] = names[activation]
+    policy_keys = {"net_arch", "activation_fn"}
     if not online:
         batch_size = int(defaults["batch_size"])
         if batch_size & (batch_size - 1):
             raise ValueError(f"batch_size={batch_size}: the search space has powers of 2 only")
         params["batch_size_pow"] = batch_size.bit_length() - 1
         params["tau"] = float(defaults["tau"])
-        names = {getattr(nn, name): key for key, name in ACTIVATIONS.items()}
-        activation = policy_defaults["activation_fn"]
-        if activation not in names:
-            raise ValueError(f"activation_fn={activation!r} is not one of {list(ACTIVATIONS)}")
-        params["activation_fn"] = names[activation]
-        policy_keys.add("activation_fn")
     if algo == "cai-var":
         params["variance_rate"] = float(defaults["variance_rate"])
     if algo == "wf":
