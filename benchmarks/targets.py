@@ -34,11 +34,20 @@ STEPS = 100_000
 
 
 def references() -> dict[str, dict[str, float]]:
-    """Each task's reference controllers, scored on the evaluation episodes the runs are scored on."""
-    return {
+    """Each task's reference controllers, scored on the evaluation episodes the runs are scored on;
+    on the obstacle task also detour pursuit, which knows the wall (a scale for the targets, not one)."""
+    import gymnasium as gym
+
+    from sb3_contcontrol.envs import DetourPursuitPolicy
+
+    refs = {
         task: {name: float(evaluate(policy, task).mean()) for name, policy in reference_policies(task).items()}
         for task in THESIS_TASKS
     }
+    for task in THESIS_TASKS:
+        if getattr(gym.make(task).unwrapped, "obstacle", None) is not None:
+            refs[task]["detour pursuit"] = float(evaluate(DetourPursuitPolicy(gym.make(task)), task).mean())
+    return refs
 
 
 def _same_value(value: Any) -> Any:

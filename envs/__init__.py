@@ -7,12 +7,13 @@ Importing this module (which ``import sb3_contcontrol`` does) registers
 import gymnasium as gym
 
 from .cart_pole import SurvivalReward, ThesisCartPoleEnv
-from .reference import GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy, cart_pole_lqr_gains
+from .reference import DetourPursuitPolicy, GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy, cart_pole_lqr_gains
 from .tracking import THESIS_OBSTACLE, ThesisTrackingEnv, ThesisTrackingObstacleEnv
 from .wrappers import ScaleReward
 
 __all__ = [
     "THESIS_OBSTACLE",
+    "DetourPursuitPolicy",
     "GreedyPursuitPolicy",
     "LinearCartPolePolicy",
     "RandomPolicy",

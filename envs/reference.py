@@ -85,6 +85,91 @@ class GreedyPursuitPolicy(_Controller):
         return move / shrink / self.max_step
 
 
+def _crosses(start: np.ndarray, end: np.ndarray, box: tuple[float, float, float, float]) -> bool:
+    """Whether the segment from ``start`` to ``end`` passes through the open rectangle ``box``
+    (Liang-Barsky clipping; touching the boundary does not count)."""
+    x_min, x_max, y_min, y_max = box
+    low, high = 0.0, 1.0
+    delta = end - start
+    for d, p, lo, hi in ((delta[0], start[0], x_min, x_max), (delta[1], start[1], y_min, y_max)):
+        if abs(d) < 1e-12:
+            if not lo < p < hi:
+                return False
+            continue
+        t0, t1 = sorted(((lo - p) / d, (hi - p) / d))
+        low, high = max(low, t0), min(high, t1)
+    return high - low > 1e-9
+
+
+class DetourPursuitPolicy(GreedyPursuitPolicy):
+    """Greedy pursuit that knows the wall: toward the target's next position along the shortest
+    path round the obstacle (through points just outside its corners); when the target is inside
+    the wall, toward the nearest point of the wall's edge. Not one of the spec's references: an
+    estimate of what a policy that learned the detour can score, here to put the targets in scale.
+
+    :param env: a tracking environment (or a wrapper of one); on one without an obstacle it is
+        greedy pursuit
+    :param margin: how far outside the wall's corners the path turns
+    """
+
+    def __init__(self, env: gym.Env, margin: float = 0.01) -> None:
+        super().__init__(env)
+        self.obstacle = _unwrap(env, ThesisTrackingEnv).obstacle
+        if self.obstacle is not None:
+            x_min, x_max, y_min, y_max = self.obstacle
+            self.corners = [
+                np.array([x, y]) for x in (x_min - margin, x_max + margin) for y in (y_min - margin, y_max + margin)
+            ]
+            self.margin = margin
+
+    def _waypoint(self, agent: np.ndarray, goal: np.ndarray) -> np.ndarray:
+        """The first point of the shortest path from ``agent`` to ``goal`` round the obstacle."""
+        box = self.obstacle
+        x_min, x_max, y_min, y_max = box
+        if x_min < goal[0] < x_max and y_min < goal[1] < y_max:  # the target is in the wall
+            edges = [
+                np.array([x_min - self.margin, goal[1]]),
+                np.array([x_max + self.margin, goal[1]]),
+                np.array([goal[0], y_min - self.margin]),
+                np.array([goal[0], y_max + self.margin]),
+            ]
+            goal = min(edges, key=lambda point: np.linalg.norm(point - goal))
+        nodes = [agent, *self.corners, goal]
+        # Dijkstra over the visibility graph of the agent, the four corners and the goal.
+        cost = [0.0] + [np.inf] * (len(nodes) - 1)
+        first = [None] * len(nodes)
+        todo = set(range(len(nodes)))
+        while todo:
+            here = min(todo, key=lambda i: cost[i])
+            todo.remove(here)
+            if here == len(nodes) - 1 or cost[here] == np.inf:
+                break
+            for there in todo:
+                if _crosses(nodes[here], nodes[there], box):
+                    continue
+                through = cost[here] + float(np.linalg.norm(nodes[there] - nodes[here]))
+                if through < cost[there]:
+                    cost[there] = through
+                    first[there] = there if here == 0 else first[here]
+        step = first[-1]
+        return goal if step is None else nodes[step]
+
+    def _act(self, observations: np.ndarray) -> np.ndarray:
+        if self.obstacle is None:
+            return super()._act(observations)
+        positions = (observations + 1.0) * self.half_room
+        cos, sin = np.cos(self.angular_step), np.sin(self.angular_step)
+        rotation = np.array([[cos, -sin], [sin, cos]])
+        moves = []
+        for agent, target in zip(positions[:, :2], positions[:, 2:], strict=True):
+            next_target = self.center + (target - self.center) @ rotation.T
+            moves.append(self._waypoint(agent, next_target) - agent)
+        move = np.array(moves)
+        largest = np.max(np.abs(move), axis=1, keepdims=True)
+        shrink = np.maximum(largest / self.max_step, 1.0)
+        return move / shrink / self.max_step
+
+
 def cart_pole_lqr_gains(
     env: ThesisCartPoleEnv,
     state_cost: tuple[float, float, float, float] = (1.0, 1.0, 10.0, 1.0),

@@ -7,7 +7,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 
 import sb3_contcontrol  # noqa: F401
-from sb3_contcontrol.envs import GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
+from sb3_contcontrol.envs import DetourPursuitPolicy, GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
 
 
 def mean_reward_per_step(env_id, make_policy, seeds):
@@ -34,6 +34,36 @@ def test_greedy_pursuit_far_better_than_random(env_id):
     assert greedy_score > random_score / 2
     if env_id == "ThesisTracking-v0":
         assert greedy_score > -0.5
+
+
+def test_detour_pursuit_goes_round_the_wall():
+    env = gym.make("ThesisTrackingObstacle-v0")
+    detour, greedy = DetourPursuitPolicy(env), GreedyPursuitPolicy(env)
+    blocked = 0
+    for seed in range(5):
+        observation, _ = env.reset(seed=seed)
+        done = False
+        while not done:
+            observation, _, terminated, truncated, info = env.step(detour.predict(observation)[0])
+            blocked += info["blocked"]
+            done = terminated or truncated
+    assert blocked == 0  # greedy pursuit is blocked on about a third of the steps
+    assert mean_reward_per_step(env.spec.id, DetourPursuitPolicy, range(5)) > -0.5
+    assert mean_reward_per_step(env.spec.id, GreedyPursuitPolicy, range(5)) < -1.5
+    # Below the wall's middle with the target straight above it, the way round is sideways, not up.
+    base = env.unwrapped
+    base.agent, base.target_angle = np.array([5.0, 4.0]), np.pi / 2 + 0.3
+    action = detour.predict(base._observation())[0]
+    assert abs(action[0]) == pytest.approx(1.0) and action[0] < 0  # the nearer end, at x = 4
+    assert greedy.predict(base._observation())[0][1] > 0.9  # straight at the wall
+
+
+def test_detour_pursuit_is_greedy_pursuit_without_a_wall():
+    env = gym.make("ThesisTracking-v0")
+    observations = np.stack([env.reset(seed=seed)[0] for seed in range(8)])
+    np.testing.assert_array_equal(
+        DetourPursuitPolicy(env).predict(observations)[0], GreedyPursuitPolicy(env).predict(observations)[0]
+    )
 
 
 def test_greedy_pursuit_lands_on_a_close_target():
