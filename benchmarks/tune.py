@@ -273,6 +273,7 @@ def validate(
 
     from benchmarks import learning
     from benchmarks.configs import THESIS_METHODS
+    from sb3_contcontrol.zoo.config import policy_kwargs_text
     from sb3_contcontrol.zoo.hyperparams_opt import convert_params
 
     if any(seed < TUNING_SEED for seed in seeds):
@@ -291,7 +292,12 @@ def validate(
     done = {learning.key(record) for record in learning.load(out)}
     plan = []
     for trial in candidates:
-        overrides = json.loads(json.dumps(convert_params(trial.params), default=_json_default))
+        overrides = convert_params(trial.params)
+        if any(isinstance(value, type) for value in overrides["policy_kwargs"].values()):
+            # An activation class: as the files write it, dict(...) text (trials without one keep the
+            # plain dict, the form their validation runs were recorded under).
+            overrides["policy_kwargs"] = policy_kwargs_text(overrides["policy_kwargs"])
+        overrides = json.loads(json.dumps(overrides))
         for seed in seeds:
             if learning.planned_key(method, task, seed, steps, mode, overrides) not in done:
                 plan.append((trial.number, overrides, seed))
@@ -320,12 +326,6 @@ def validate(
     chosen = max(means, key=lambda number: means[number])
     study.set_user_attr("validation", {"top": top, "seeds": seeds, "steps": steps, "means": means, "chosen": chosen})
     return chosen, means
-
-
-def _json_default(value: Any) -> Any:
-    if isinstance(value, type):  # an activation class in policy_kwargs
-        return f"nn.{value.__name__}"
-    return str(value)
 
 
 def main() -> None:
