@@ -85,7 +85,7 @@ class GreedyPursuitPolicy(_Controller):
         return move / shrink / self.max_step
 
 
-def _crosses(start: np.ndarray, end: np.ndarray, box: tuple[float, float, float, float]) -> bool:
+def crosses(start: np.ndarray, end: np.ndarray, box: tuple[float, float, float, float]) -> bool:
     """Whether the segment from ``start`` to ``end`` passes through the open rectangle ``box``
     (Liang-Barsky clipping; touching the boundary does not count)."""
     x_min, x_max, y_min, y_max = box
@@ -145,7 +145,7 @@ class DetourPursuitPolicy(GreedyPursuitPolicy):
             if here == len(nodes) - 1 or cost[here] == np.inf:
                 break
             for there in todo:
-                if _crosses(nodes[here], nodes[there], box):
+                if crosses(nodes[here], nodes[there], box):
                     continue
                 through = cost[here] + float(np.linalg.norm(nodes[there] - nodes[here]))
                 if through < cost[there]:

@@ -322,3 +322,20 @@ def test_defaults_candidate_policy_kwargs_string_is_parsed_as_the_zoo_files_are(
     assert defaults.constructor_kwargs(None) == {}
     with pytest.raises(ValueError, match="policy_kwargs"):
         defaults.constructor_kwargs({"policy_kwargs": "dict(activation_fn=os.system)"})
+
+
+def test_obstacle_anatomy_tells_a_detour_from_waiting_behind_the_wall():
+    import gymnasium as gym
+
+    from benchmarks.obstacle import TASK, anatomy
+    from sb3_contcontrol.envs import DetourPursuitPolicy, GreedyPursuitPolicy
+
+    env = gym.make(TASK)
+    greedy, detour = anatomy(GreedyPursuitPolicy(env), n_episodes=3), anatomy(DetourPursuitPolicy(env), n_episodes=3)
+    assert greedy["blocked_per_episode"] > 50 and detour["blocked_per_episode"] == 0
+    assert greedy["behind_share"] > 3 * detour["behind_share"] > 0
+    assert greedy["behind_distance"] > detour["behind_distance"]
+    for result in (greedy, detour):  # the score is the mean of the two parts, weighted by their shares
+        share = result["behind_share"]
+        parts = share * result["behind_distance"] + (1 - share) * result["open_distance"]
+        assert result["score"] == pytest.approx(-parts)

@@ -1,0 +1,90 @@
+"""Where a policy loses on the obstacle task: behind the wall, or while following.
+
+    python -m benchmarks.obstacle --methods CAI CAI-var --seeds 0 1 2
+
+Trains each method with its shipped settings (``benchmarks.learning``'s runs, thesis mode for
+the thesis's methods, ``--mode replay`` for theirs) and scores the greedy policy on the 10
+evaluation episodes, beside greedy pursuit and detour pursuit (which knows the wall). For each
+it splits the episodes' steps in two: those on which the wall stands between the agent and the
+target (the straight line from one to the other crosses it) and the others, and gives the share
+of steps and the mean distance on each, and how many moves the wall cancelled. A policy that
+has learned the detour spends few steps behind the wall and is close on them; one that has not
+waits under the wall, far from the target, while the target passes over it.
+"""
+
+import argparse
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from benchmarks.configs import BASELINES, THESIS_METHODS
+from benchmarks.learning import build_model
+from sb3_contcontrol.envs import DetourPursuitPolicy, GreedyPursuitPolicy
+from sb3_contcontrol.envs.reference import crosses
+
+TASK = "ThesisTrackingObstacle-v0"
+
+
+def anatomy(policy: Any, n_episodes: int = 10, seed: int = 10_000) -> dict[str, float]:
+    """The greedy policy's score on the evaluation episodes, split by whether the wall is between."""
+    env = gym.make(TASK)
+    base = env.unwrapped
+    act = getattr(policy, "greedy_action", None) or (lambda seen: policy.predict(seen, deterministic=True)[0])
+    behind, distances, blocked = [], [], 0
+    for episode in range(n_episodes):
+        observation, _ = env.reset(seed=seed + episode)
+        done = False
+        while not done:
+            observation, reward, terminated, truncated, info = env.step(act(observation))
+            behind.append(crosses(base.agent, base.target, base.obstacle))
+            distances.append(-float(reward))
+            blocked += bool(info["blocked"])
+            done = terminated or truncated
+    env.close()
+    behind_mask, distance = np.array(behind), np.array(distances)
+    return {
+        "score": -float(distance.mean()),
+        "behind_share": float(behind_mask.mean()),
+        "behind_distance": float(distance[behind_mask].mean()) if behind_mask.any() else 0.0,
+        "open_distance": float(distance[~behind_mask].mean()) if (~behind_mask).any() else 0.0,
+        "blocked_per_episode": blocked / n_episodes,
+    }
+
+
+def row(name: str, result: dict[str, float]) -> str:
+    return (
+        f"| {name} | {result['score']:.3f} | {100 * result['behind_share']:.0f}% | {result['behind_distance']:.2f} "
+        f"| {result['open_distance']:.2f} | {result['blocked_per_episode']:.0f} |"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--methods", nargs="+", default=["CAI"], choices=[*THESIS_METHODS, *BASELINES])
+    parser.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
+    parser.add_argument("--mode", default="thesis", choices=["thesis", "replay"], help="the thesis methods' files")
+    parser.add_argument("--steps", type=int, default=100_000)
+    args = parser.parse_args()
+
+    import torch as th
+
+    th.set_num_threads(1)
+    print(
+        "| policy | score (mean reward per step) | steps with the wall between | distance on them "
+        "| distance on the others | moves cancelled per episode |"
+    )
+    print("| --- | --- | --- | --- | --- | --- |")
+    env = gym.make(TASK)
+    print(row("greedy pursuit", anatomy(GreedyPursuitPolicy(env))))
+    print(row("detour pursuit", anatomy(DetourPursuitPolicy(env))), flush=True)
+    for method in args.methods:
+        mode = args.mode if method in THESIS_METHODS else "replay"
+        for seed in args.seeds:
+            model = build_model(method, TASK, seed, None, args.mode)
+            model.learn(args.steps)
+            print(row(f"{method} {mode}, seed {seed}", anatomy(model)), flush=True)
+
+
+if __name__ == "__main__":
+    main()
