@@ -244,6 +244,7 @@ def _holds(file: Path, task: str, algo: str, mode: str, params: dict[str, Any]) 
         current = shipped_params(load_entry(file, task), algo, online=mode == "thesis")
     except ValueError:  # the entry is outside the search space: not the trial's
         return False
+    params = {"activation_fn": "tanh", **params}  # a trial from before the space had units kept the default, tanh
     if set(current) != set(params):
         return False
     for name, value in params.items():
@@ -273,7 +274,7 @@ def validate(
 
     from benchmarks import learning
     from benchmarks.configs import THESIS_METHODS
-    from sb3_contcontrol.zoo.config import policy_kwargs_text
+    from sb3_contcontrol.zoo.config import config_file, policy_kwargs_text
     from sb3_contcontrol.zoo.hyperparams_opt import convert_params
 
     if any(seed < TUNING_SEED for seed in seeds):
@@ -285,9 +286,12 @@ def validate(
     study = optuna.load_study(study_name=f"{mode}__{algo}__{task}", storage=storage)
     complete = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
     candidates = sorted(complete, key=lambda t: t.value, reverse=True)[:top]
-    candidates += [t for t in complete if "shipped" in t.user_attrs and t not in candidates]
-    # The file's entry competes too: queued as a trial when the search space expresses it, else run as it is.
-    entry_as_is = not any("shipped" in t.user_attrs for t in complete)
+    # The file's entry competes too: as the trial that holds it (the queued shipped settings, or the
+    # trial an earlier apply wrote), else run as it is. The queued shipped settings compete as well.
+    file = config_file(algo, mode)
+    holding = [t for t in complete if _holds(file, task, algo, mode, t.params)]
+    candidates += [t for t in complete if (t in holding or "shipped" in t.user_attrs) and t not in candidates]
+    entry_as_is = not holding
     out = path.with_suffix(".validation.jsonl")
     done = {learning.key(record) for record in learning.load(out)}
     plan = []

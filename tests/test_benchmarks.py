@@ -263,6 +263,34 @@ def test_validation_trains_the_top_trials_on_other_tuning_seeds_and_apply_follow
     assert chosen == "shipped" and rate == shipped_rate and "validated better than its top trials" in text
 
 
+def test_validation_always_weighs_the_files_entry_as_the_trial_that_holds_it(tmp_path, monkeypatch):
+    import optuna
+
+    from benchmarks import tune
+    from sb3_contcontrol.zoo.config import config_file, load_entry
+    from sb3_contcontrol.zoo.hyperparams_opt import sampler, shipped_params
+
+    monkeypatch.setattr(tune, "STUDIES", tmp_path / "studies")
+    path = tune.journal("thesis", "cai", "ThesisTracking-v0")
+    path.parent.mkdir(parents=True)
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    study = optuna.create_study(study_name="thesis__cai__ThesisTracking-v0", storage=storage, direction="maximize")
+    in_file = shipped_params(load_entry(config_file("cai"), "ThesisTracking-v0"), "cai")
+    other = {**in_file, "learning_rate": 0.002, "activation_fn": "relu"}
+    for values, value in ((other, -1.0), (in_file, -2.0)):  # the file's entry (an earlier apply's) is not on top
+        study.enqueue_trial(values)
+        trial = study.ask()
+        sampler("cai")(trial, 1, 1, {})
+        study.tell(trial, value)
+    chosen, means = tune.validate("thesis", "cai", "ThesisTracking-v0", top=1, seeds=[101], steps=200)
+    assert set(means) == {0, 1}  # trial 1 holds the file's entry: it competes, and nothing runs "as it is"
+    before_units = {name: value for name, value in in_file.items() if name != "activation_fn"}
+    assert tune._holds(config_file("cai"), "ThesisTracking-v0", "cai", "thesis", before_units)  # tanh, as then
+    assert not tune._holds(
+        config_file("cai"), "ThesisTracking-v0", "cai", "thesis", {**in_file, "activation_fn": "relu"}
+    )
+
+
 def test_targets_count_only_the_shipped_settings_and_judge_each_task():
     from benchmarks import targets
 
