@@ -21,21 +21,21 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   # Tuned: study thesis__cai__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/cai__ThesisTrackingObstacle-v0.log),
-  # trial 33 of 48, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
-  # (the top trial on seed 100 alone: 0); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos cai --tasks ThesisTrackingObstacle-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTrackingObstacle-v0 --trials 48
+  # trial 80 of 96, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
+  # (the top trial on seed 100 alone: 93); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos cai --tasks ThesisTrackingObstacle-v0
+  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTrackingObstacle-v0 --trials 96
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.8518
-  exploration_std: 0.4606
-  learning_rate: 0.02138
-  actor_learning_rate: 0.01117
-  reward_scale: 2.635
-  policy_kwargs: "dict(net_arch=[64])"
+  gamma: 0.8742
+  exploration_std: 0.3046
+  learning_rate: 0.02626
+  actor_learning_rate: 0.005618
+  reward_scale: 0.9128
+  policy_kwargs: "dict(net_arch=[64], activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
   # Study thesis__cai__ThesisCartPole-v0 (benchmarks/studies/thesis/cai__ThesisCartPole-v0.log): its best trial of 26
