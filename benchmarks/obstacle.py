@@ -10,6 +10,12 @@ target (the straight line from one to the other crosses it) and the others, and 
 of steps and the mean distance on each, and how many moves the wall cancelled. A policy that
 has learned the detour spends few steps behind the wall and is close on them; one that has not
 waits under the wall, far from the target, while the target passes over it.
+
+``--teacher P`` is the discovery ablation: during training, on a share P of the steps, the
+action that exploration perturbs is detour pursuit's instead of the method's own (the update
+rules are untouched, and the score is the method's own greedy policy, taught or not). A method
+that learns the detour once its experience holds detours, but not from its own exploration, is
+limited by discovery, not by what its networks can represent.
 """
 
 import argparse
@@ -52,6 +58,26 @@ def anatomy(policy: Any, n_episodes: int = 10, seed: int = 10_000) -> dict[str, 
     }
 
 
+def teach(model: Any, share: float, seed: int) -> None:
+    """Make detour pursuit's action the exploration centre on a share of ``model``'s training steps."""
+    if share <= 0:
+        return
+    import torch as th
+
+    teacher = DetourPursuitPolicy(gym.make(TASK))
+    own = model._exploration_center_action
+    rng = np.random.default_rng(seed)
+
+    def center(observation: th.Tensor) -> th.Tensor:
+        action = own(observation)
+        if rng.random() < share:
+            taught = teacher.predict(observation.cpu().numpy())[0]
+            return th.as_tensor(taught, dtype=action.dtype, device=action.device).reshape(action.shape)
+        return action
+
+    model._exploration_center_action = center
+
+
 def row(name: str, result: dict[str, float]) -> str:
     return (
         f"| {name} | {result['score']:.3f} | {100 * result['behind_share']:.0f}% | {result['behind_distance']:.2f} "
@@ -65,6 +91,7 @@ def main() -> None:
     parser.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
     parser.add_argument("--mode", default="thesis", choices=["thesis", "replay"], help="the thesis methods' files")
     parser.add_argument("--steps", type=int, default=100_000)
+    parser.add_argument("--teacher", type=float, default=0.0, help="share of training steps detour pursuit leads")
     args = parser.parse_args()
 
     import torch as th
@@ -82,8 +109,12 @@ def main() -> None:
         mode = args.mode if method in THESIS_METHODS else "replay"
         for seed in args.seeds:
             model = build_model(method, TASK, seed, None, args.mode)
+            if args.teacher > 0 and not hasattr(model, "_exploration_center_action"):
+                parser.error(f"--teacher: {method} is not one of the thesis's methods")
+            teach(model, args.teacher, seed)
             model.learn(args.steps)
-            print(row(f"{method} {mode}, seed {seed}", anatomy(model)), flush=True)
+            taught = f", taught on {100 * args.teacher:.0f}% of the steps" if args.teacher > 0 else ""
+            print(row(f"{method} {mode}, seed {seed}{taught}", anatomy(model)), flush=True)
 
 
 if __name__ == "__main__":

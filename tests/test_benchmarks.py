@@ -367,3 +367,20 @@ def test_obstacle_anatomy_tells_a_detour_from_waiting_behind_the_wall():
         share = result["behind_share"]
         parts = share * result["behind_distance"] + (1 - share) * result["open_distance"]
         assert result["score"] == pytest.approx(-parts)
+
+
+def test_a_taught_model_explores_round_detour_pursuits_action():
+    import gymnasium as gym
+
+    from benchmarks.obstacle import TASK, teach
+    from sb3_contcontrol import CAI
+    from sb3_contcontrol.envs import DetourPursuitPolicy
+
+    model = CAI("MlpPolicy", TASK, online=True, learning_starts=0, exploration_std=0.0, seed=0)
+    model.learn(5)  # sets _last_obs
+    own = model._sample_action(0)[1]
+    teach(model, 1.0, seed=0)
+    taught = model._sample_action(0)[1]
+    expected = DetourPursuitPolicy(gym.make(TASK)).predict(model._last_obs)[0]
+    np.testing.assert_allclose(taught, expected, atol=1e-6)
+    assert not np.allclose(own, expected)
