@@ -11,9 +11,10 @@ of steps and the mean distance on each, and how many moves the wall cancelled. A
 has learned the detour spends few steps behind the wall and is close on them; one that has not
 waits under the wall, far from the target, while the target passes over it.
 
-``--teacher P`` is the discovery ablation: during training, on a share P of the steps, the
-action that exploration perturbs is detour pursuit's instead of the method's own (the update
-rules are untouched, and the score is the method's own greedy policy, taught or not). A method
+``--teacher P`` is the discovery ablation: during training, in a share P of the episodes (whole
+episodes, so that the experience holds whole detours), the action that exploration perturbs is
+detour pursuit's instead of the method's own (the update rules are untouched, and the score is
+the method's own greedy policy, taught or not). A method
 that learns the detour once its experience holds detours, but not from its own exploration, is
 limited by discovery, not by what its networks can represent.
 """
@@ -58,19 +59,22 @@ def anatomy(policy: Any, n_episodes: int = 10, seed: int = 10_000) -> dict[str, 
     }
 
 
-def teach(model: Any, share: float, seed: int) -> None:
-    """Make detour pursuit's action the exploration centre on a share of ``model``'s training steps."""
+def teach(model: Any, share: float, seed: int, steps: int) -> None:
+    """Make detour pursuit's action the exploration centre in a share of ``model``'s training episodes
+    (of ``steps`` training steps in all, one env)."""
     if share <= 0:
         return
     import torch as th
 
-    teacher = DetourPursuitPolicy(gym.make(TASK))
+    env = gym.make(TASK)
+    teacher = DetourPursuitPolicy(env)
+    episode_steps = env.spec.max_episode_steps  # the tracking tasks end by truncation only
     own = model._exploration_center_action
-    rng = np.random.default_rng(seed)
+    taught_episodes = np.random.default_rng(seed).random(steps // episode_steps + 2) < share
 
     def center(observation: th.Tensor) -> th.Tensor:
         action = own(observation)
-        if rng.random() < share:
+        if taught_episodes[model.num_timesteps // episode_steps]:
             taught = teacher.predict(observation.cpu().numpy())[0]
             return th.as_tensor(taught, dtype=action.dtype, device=action.device).reshape(action.shape)
         return action
@@ -91,7 +95,7 @@ def main() -> None:
     parser.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
     parser.add_argument("--mode", default="thesis", choices=["thesis", "replay"], help="the thesis methods' files")
     parser.add_argument("--steps", type=int, default=100_000)
-    parser.add_argument("--teacher", type=float, default=0.0, help="share of training steps detour pursuit leads")
+    parser.add_argument("--teacher", type=float, default=0.0, help="share of training episodes detour pursuit leads")
     args = parser.parse_args()
 
     import torch as th
@@ -111,9 +115,9 @@ def main() -> None:
             model = build_model(method, TASK, seed, None, args.mode)
             if args.teacher > 0 and not hasattr(model, "_exploration_center_action"):
                 parser.error(f"--teacher: {method} is not one of the thesis's methods")
-            teach(model, args.teacher, seed)
+            teach(model, args.teacher, seed, args.steps)
             model.learn(args.steps)
-            taught = f", taught on {100 * args.teacher:.0f}% of the steps" if args.teacher > 0 else ""
+            taught = f", taught in {100 * args.teacher:.0f}% of the episodes" if args.teacher > 0 else ""
             print(row(f"{method} {mode}, seed {seed}{taught}", anatomy(model)), flush=True)
 
 

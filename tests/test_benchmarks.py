@@ -379,8 +379,32 @@ def test_a_taught_model_explores_round_detour_pursuits_action():
     model = CAI("MlpPolicy", TASK, online=True, learning_starts=0, exploration_std=0.0, seed=0)
     model.learn(5)  # sets _last_obs
     own = model._sample_action(0)[1]
-    teach(model, 1.0, seed=0)
+    teach(model, 1.0, seed=0, steps=100)
     taught = model._sample_action(0)[1]
     expected = DetourPursuitPolicy(gym.make(TASK)).predict(model._last_obs)[0]
     np.testing.assert_allclose(taught, expected, atol=1e-6)
     assert not np.allclose(own, expected)
+
+
+def test_teaching_takes_whole_episodes():
+    import gymnasium as gym
+    import torch as th
+
+    from benchmarks.obstacle import TASK, teach
+    from sb3_contcontrol import CAI
+    from sb3_contcontrol.envs import DetourPursuitPolicy
+
+    model = CAI("MlpPolicy", TASK, online=True, learning_starts=0, exploration_std=0.0, seed=0)
+    observation = model.env.reset()
+    detour = DetourPursuitPolicy(gym.make(TASK)).predict(observation)[0]
+    teach(model, 0.5, seed=1, steps=3000)
+    taught = []
+    for episode in range(10):
+        flags = set()
+        for step in (0, 150, 299):
+            model.num_timesteps = 300 * episode + step
+            center = model._exploration_center_action(th.as_tensor(observation)).numpy()
+            flags.add(bool(np.allclose(center, detour, atol=1e-6)))
+        assert len(flags) == 1  # the whole episode is taught, or none of it
+        taught += flags
+    assert 0 < sum(taught) < 10
