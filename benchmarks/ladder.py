@@ -102,9 +102,11 @@ def table(records: list[dict], seeds: int, steps: int) -> str:
             key=lambda r: r["seed"],
         )
         runs = [r for r in runs if r["steps"] == steps and r["seed"] < seeds]
+        if not runs:  # a rung not run at this budget (--rungs)
+            continue
         scores = np.array([r["final_score"] for r in runs if not r.get("failed")])
         summary = f"{scores.mean():.2f} ± {scores.std():.2f}" if len(scores) else "-"
-        better = f"{int((scores > -1).sum())}/{len(runs)}" if runs else "-"
+        better = f"{int((scores > -1).sum())}/{len(runs)}"
         per_seed = ", ".join(f"{r['final_score']:.2f}" if not r.get("failed") else "diverged" for r in runs)
         lines.append(f"| {rung.name} | {rung.change} | {summary} | {better} | {per_seed} |")
     return "\n".join(lines) + "\n"

@@ -129,7 +129,7 @@ def test_ladder_runs_its_rungs_and_writes_the_table(tmp_path, monkeypatch):
     adhdp = next(r for r in records if r["method"] == "ADHDP")
     assert "actor_output='linear'" in adhdp["settings"]["policy_kwargs"]  # rung C: the thesis's linear actor
     text = out.with_suffix(".md").read_text()
-    assert "| C |" in text and "| DDPG |" in text and "| A |" in text  # rungs not run show as '-'
+    assert "| C |" in text and "| DDPG |" in text and "| A |" not in text  # only the rungs run at this budget
 
 
 def test_tune_commands_keep_the_study_in_its_journal(tmp_path):
