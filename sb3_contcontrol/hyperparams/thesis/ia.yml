@@ -22,22 +22,22 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   # Tuned: study thesis__ia__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/ia__ThesisTrackingObstacle-v0.log),
-  # trial 20 of 24, tuning seed 100, values to 4 digits.
+  # trial 47 of 48, tuning seed 100, values to 4 digits.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
-  # (the top trial on seed 100 alone: 20); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos ia --tasks ThesisTrackingObstacle-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos ia --tasks ThesisTrackingObstacle-v0 --trials 24
+  # (the top trial on seed 100 alone: 43); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos ia --tasks ThesisTrackingObstacle-v0
+  # Command: python -m benchmarks.tune --mode thesis --algos ia --tasks ThesisTrackingObstacle-v0 --trials 48
   policy: MlpPolicy
   actor_rule: gradient
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.9261
-  exploration_std: 0.3712
-  learning_rate: lin_0.0731
-  actor_learning_rate: lin_0.004868
-  reward_scale: 0.4147
-  policy_kwargs: "dict(net_arch=[32], interpolation_points=4, weight_function='exp')"
+  gamma: 0.8286
+  exploration_std: 0.1951
+  learning_rate: lin_0.08358
+  actor_learning_rate: lin_0.004519
+  reward_scale: 0.6368
+  policy_kwargs: "dict(net_arch=[32], interpolation_points=5, weight_function='exp', activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
   # Study thesis__ia__ThesisCartPole-v0 (benchmarks/studies/thesis/ia__ThesisCartPole-v0.log): its chosen trial of 25
