@@ -27,11 +27,11 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   # Tuned: study thesis__adhdp-delayed__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/adhdp-delayed__ThesisTrackingObstacle-v0.log),
-  # trial 8 of 25, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
-  # (the top trial on seed 100 alone: 15); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0
+  # trial 35 of 49, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
+  # (the top trial on seed 100 alone: 31); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0
+  # Command: python -m benchmarks.tune --mode thesis --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0 --trials 48
   # (On seeds 101-106, --validate 4: these settings -3.79, the other top trials -3.92 to -4.30.)
-  # Command: python -m benchmarks.tune --mode thesis --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0 --trials 24
   # ReLU hidden units instead of tanh (not in the search space): on tuning seeds 101-106 -2.20 to -3.50 per step
   # (mean -2.56; tanh -3.79); python -m benchmarks.learning --methods ADHDP-delayed --tasks ThesisTrackingObstacle-v0
   # --first-seed 101 --seeds 6 --set policy_kwargs='"dict(net_arch=[64], activation_fn=nn.ReLU)"' (docs/adhdp.md).
@@ -41,12 +41,12 @@ ThesisTrackingObstacle-v0:
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.9871
-  exploration_std: 0.327
-  learning_rate: lin_0.04983
-  actor_learning_rate: lin_0.001033
-  reward_scale: 0.1185
-  policy_kwargs: "dict(net_arch=[64], activation_fn=nn.ReLU)"
+  gamma: 0.9525
+  exploration_std: 0.3806
+  learning_rate: lin_0.001561
+  actor_learning_rate: lin_0.0002909
+  reward_scale: 2.373
+  policy_kwargs: "dict(net_arch=[128], activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
   # Tuned: study thesis__adhdp-delayed__ThesisCartPole-v0 (benchmarks/studies/thesis/adhdp-delayed__ThesisCartPole-v0.log),
