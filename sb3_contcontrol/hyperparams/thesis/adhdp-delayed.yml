@@ -31,10 +31,6 @@ ThesisTrackingObstacle-v0:
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
   # (the top trial on seed 100 alone: 31); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0
   # Command: python -m benchmarks.tune --mode thesis --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0 --trials 48
-  # (On seeds 101-106, --validate 4: these settings -3.79, the other top trials -3.92 to -4.30.)
-  # ReLU hidden units instead of tanh (not in the search space): on tuning seeds 101-106 -2.20 to -3.50 per step
-  # (mean -2.56; tanh -3.79); python -m benchmarks.learning --methods ADHDP-delayed --tasks ThesisTrackingObstacle-v0
-  # --first-seed 101 --seeds 6 --set policy_kwargs='"dict(net_arch=[64], activation_fn=nn.ReLU)"' (docs/adhdp.md).
   policy: MlpPolicy
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
