@@ -217,20 +217,28 @@ def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monke
     assert load_entry(file, "ThesisCartPole-v0") == original and "kept as they are" in file.read_text()
 
 
-def test_validation_trains_the_top_trials_on_other_tuning_seeds_and_apply_follows_it(tmp_path, monkeypatch):
-    import shutil
-
+def _empty_cai_tracking_study(tmp_path, monkeypatch):
+    """A new thesis-mode CAI tracking study in a journal under ``tmp_path`` (tune's STUDIES moved there)."""
     import optuna
 
     from benchmarks import tune
-    from sb3_contcontrol.zoo.config import config_file, load_entry
-    from sb3_contcontrol.zoo.hyperparams_opt import sampler
 
     monkeypatch.setattr(tune, "STUDIES", tmp_path / "studies")
     path = tune.journal("thesis", "cai", "ThesisTracking-v0")
     path.parent.mkdir(parents=True)
     storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
     study = optuna.create_study(study_name="thesis__cai__ThesisTracking-v0", storage=storage, direction="maximize")
+    return path, study
+
+
+def test_validation_trains_the_top_trials_on_other_tuning_seeds_and_apply_follows_it(tmp_path, monkeypatch):
+    import shutil
+
+    from benchmarks import tune
+    from sb3_contcontrol.zoo.config import config_file, load_entry
+    from sb3_contcontrol.zoo.hyperparams_opt import sampler
+
+    path, study = _empty_cai_tracking_study(tmp_path, monkeypatch)
     for value, rate in ((-1.0, 0.02), (-2.0, 1e-5)):  # the better trial on seed 100 first
         values = {"learning_rate": rate, "lr_schedule": "constant", "actor_rate_ratio": 1.0, "one_minus_gamma": 0.05}
         study.enqueue_trial({**values, "exploration_std": 0.1, "net_arch": "32", "reward_scale": 1.0})
@@ -264,17 +272,12 @@ def test_validation_trains_the_top_trials_on_other_tuning_seeds_and_apply_follow
 
 
 def test_validation_always_weighs_the_files_entry_as_the_trial_that_holds_it(tmp_path, monkeypatch):
-    import optuna
 
     from benchmarks import tune
     from sb3_contcontrol.zoo.config import config_file, load_entry
     from sb3_contcontrol.zoo.hyperparams_opt import sampler, shipped_params
 
-    monkeypatch.setattr(tune, "STUDIES", tmp_path / "studies")
-    path = tune.journal("thesis", "cai", "ThesisTracking-v0")
-    path.parent.mkdir(parents=True)
-    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
-    study = optuna.create_study(study_name="thesis__cai__ThesisTracking-v0", storage=storage, direction="maximize")
+    path, study = _empty_cai_tracking_study(tmp_path, monkeypatch)
     in_file = shipped_params(load_entry(config_file("cai"), "ThesisTracking-v0"), "cai")
     other = {**in_file, "learning_rate": 0.002, "activation_fn": "relu"}
     for values, value in ((other, -1.0), (in_file, -2.0)):  # the file's entry (an earlier apply's) is not on top
