@@ -72,17 +72,22 @@ class GreedyPursuitPolicy(_Controller):
         self.angular_step = base.target_angular_step
         self.max_step = base.max_step
 
-    def _act(self, observations: np.ndarray) -> np.ndarray:
+    def _positions(self, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The agents' positions and their targets' next positions, in room units."""
         positions = (observations + 1.0) * self.half_room
-        agent, target = positions[:, :2], positions[:, 2:]
         cos, sin = np.cos(self.angular_step), np.sin(self.angular_step)
-        offset = target - self.center
         rotation = np.array([[cos, -sin], [sin, cos]])
-        next_target = self.center + offset @ rotation.T
-        move = next_target - agent
+        return positions[:, :2], self.center + (positions[:, 2:] - self.center) @ rotation.T
+
+    def _action(self, move: np.ndarray) -> np.ndarray:
+        """The action for each desired ``move``: the move itself, shrunk to the largest step allowed."""
         largest = np.max(np.abs(move), axis=1, keepdims=True)
         shrink = np.maximum(largest / self.max_step, 1.0)
         return move / shrink / self.max_step
+
+    def _act(self, observations: np.ndarray) -> np.ndarray:
+        agent, next_target = self._positions(observations)
+        return self._action(next_target - agent)
 
 
 def crosses(start: np.ndarray, end: np.ndarray, box: tuple[float, float, float, float]) -> bool:
@@ -157,17 +162,9 @@ class DetourPursuitPolicy(GreedyPursuitPolicy):
     def _act(self, observations: np.ndarray) -> np.ndarray:
         if self.obstacle is None:
             return super()._act(observations)
-        positions = (observations + 1.0) * self.half_room
-        cos, sin = np.cos(self.angular_step), np.sin(self.angular_step)
-        rotation = np.array([[cos, -sin], [sin, cos]])
-        moves = []
-        for agent, target in zip(positions[:, :2], positions[:, 2:], strict=True):
-            next_target = self.center + (target - self.center) @ rotation.T
-            moves.append(self._waypoint(agent, next_target) - agent)
-        move = np.array(moves)
-        largest = np.max(np.abs(move), axis=1, keepdims=True)
-        shrink = np.maximum(largest / self.max_step, 1.0)
-        return move / shrink / self.max_step
+        agents, next_targets = self._positions(observations)
+        moves = [self._waypoint(agent, goal) - agent for agent, goal in zip(agents, next_targets, strict=True)]
+        return self._action(np.array(moves))
 
 
 def cart_pole_lqr_gains(
