@@ -411,3 +411,21 @@ def test_teaching_takes_whole_episodes():
         assert len(flags) == 1  # the whole episode is taught, or none of it
         taught += flags
     assert 0 < sum(taught) < 10
+
+
+def test_tracking_anatomy_separates_catching_up_from_following():
+    import gymnasium as gym
+
+    from benchmarks.tracking import TASK, following
+    from sb3_contcontrol.envs import GreedyPursuitPolicy
+
+    greedy = GreedyPursuitPolicy(gym.make(TASK))
+
+    class Slow:  # greedy pursuit's direction at 40% of its speed: 0.1 per axis, the target's own speed
+        def predict(self, observation, deterministic=True):
+            return 0.4 * greedy.predict(observation)[0], None
+
+    fast, slow = following(greedy, n_episodes=3), following(Slow(), n_episodes=3)
+    assert fast["caught"] == 1.0 and fast["following"] < 0.01
+    assert slow["catch_up"] > 2 * fast["catch_up"] > 0
+    assert slow["score"] < fast["score"]

@@ -1,0 +1,90 @@
+"""Where a policy loses on the tracking task: catching up, or following once it has.
+
+    python -m benchmarks.tracking --methods CAI --seeds 0 1 2 --steps 100000
+
+Trains each method with its shipped settings (``benchmarks.learning``'s runs, thesis mode for the
+thesis's methods unless ``--mode replay``) and scores the greedy policy on the 10 evaluation
+episodes, beside greedy pursuit. Each episode splits at the first step that ends within
+``--near`` (0.3) of the target: the steps before it are the catch-up, the rest the following.
+The table gives the mean number of catch-up steps and the mean distance while following. Greedy
+pursuit catches up at full speed and then stays on the target (its distance while following is
+about 0), so a learner's loss against it shows as slower catching up, or as a gap it keeps.
+"""
+
+import argparse
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from benchmarks.configs import BASELINES, THESIS_METHODS
+from benchmarks.learning import build_model
+from sb3_contcontrol.envs import GreedyPursuitPolicy
+
+TASK = "ThesisTracking-v0"
+
+
+def following(policy: Any, near: float = 0.3, n_episodes: int = 10, seed: int = 10_000) -> dict[str, float]:
+    """The greedy policy's score on the evaluation episodes, its catch-up steps and its distance after them."""
+    env = gym.make(TASK)
+    act = getattr(policy, "greedy_action", None) or (lambda seen: policy.predict(seen, deterministic=True)[0])
+    scores, catch_up, gaps = [], [], []
+    for episode in range(n_episodes):
+        observation, _ = env.reset(seed=seed + episode)
+        distances, done = [], False
+        while not done:
+            observation, reward, terminated, truncated, _ = env.step(act(observation))
+            distances.append(-float(reward))
+            done = terminated or truncated
+        distance = np.array(distances)
+        close = np.flatnonzero(distance < near)
+        first = int(close[0]) if close.size else len(distance)
+        scores.append(-distance.mean())
+        catch_up.append(first)
+        if first < len(distance):
+            gaps.append(distance[first:].mean())
+    env.close()
+    return {
+        "score": float(np.mean(scores)),
+        "catch_up": float(np.mean(catch_up)),
+        "following": float(np.mean(gaps)) if gaps else float("nan"),
+        "caught": len(gaps) / n_episodes,
+    }
+
+
+def row(name: str, result: dict[str, float]) -> str:
+    return (
+        f"| {name} | {result['score']:.3f} | {result['catch_up']:.1f} | {result['following']:.3f} "
+        f"| {100 * result['caught']:.0f}% |"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--methods", nargs="+", default=["CAI"], choices=[*THESIS_METHODS, *BASELINES])
+    parser.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
+    parser.add_argument("--mode", default="thesis", choices=["thesis", "replay"], help="the thesis methods' files")
+    parser.add_argument("--steps", type=int, default=100_000)
+    parser.add_argument("--near", type=float, default=0.3, help="the distance that ends the catch-up")
+    args = parser.parse_args()
+    if args.steps < 1:
+        parser.error(f"--steps must be a positive number of training steps, got {args.steps}")
+    if args.near <= 0:
+        parser.error(f"--near must be a positive distance, got {args.near}")
+
+    import torch as th
+
+    th.set_num_threads(1)
+    print("| policy | score (mean reward per step) | catch-up steps | distance while following | episodes caught up |")
+    print("| --- | --- | --- | --- | --- |")
+    print(row("greedy pursuit", following(GreedyPursuitPolicy(gym.make(TASK)), args.near)), flush=True)
+    for method in args.methods:
+        mode = args.mode if method in THESIS_METHODS else "replay"
+        for seed in args.seeds:
+            model = build_model(method, TASK, seed, None, args.mode)
+            model.learn(args.steps)
+            print(row(f"{method} {mode}, seed {seed}, {args.steps:,} steps", following(model, args.near)), flush=True)
+
+
+if __name__ == "__main__":
+    main()
