@@ -428,4 +428,6 @@ def test_tracking_anatomy_separates_catching_up_from_following():
     fast, slow = following(greedy, n_episodes=3), following(Slow(), n_episodes=3)
     assert fast["caught"] == 1.0 and fast["following"] < 0.01
     assert slow["catch_up"] > 2 * fast["catch_up"] > 0
+    assert 0.25 <= fast["speed"] <= 0.25 * np.sqrt(2) + 1e-9  # the larger axis at full speed
+    assert slow["speed"] == pytest.approx(0.4 * fast["speed"], rel=0.2)
     assert slow["score"] < fast["score"]
