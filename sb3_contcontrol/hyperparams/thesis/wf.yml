@@ -3,41 +3,41 @@
 
 ThesisTracking-v0:
   # Tuned: study thesis__wf__ThesisTracking-v0 (benchmarks/studies/thesis/wf__ThesisTracking-v0.log),
-  # trial 19 of 24, tuning seed 100, values to 4 digits.
+  # trial 46 of 48, tuning seed 100, values to 4 digits.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
-  # (the top trial on seed 100 alone: 19); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos wf --tasks ThesisTracking-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos wf --tasks ThesisTracking-v0 --trials 24
+  # (the top trial on seed 100 alone: 46); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos wf --tasks ThesisTracking-v0
+  # Command: python -m benchmarks.tune --mode thesis --algos wf --tasks ThesisTracking-v0 --trials 48
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.803
-  exploration_std: 0.0354
-  learning_rate: lin_0.01585
-  reward_scale: 0.7967
-  advantage_scaling: 0.9852
+  gamma: 0.8827
+  exploration_std: 0.04107
+  learning_rate: lin_0.05956
+  reward_scale: 0.2101
+  advantage_scaling: 0.784
   online_target_tau: null
-  policy_kwargs: "dict(net_arch=[64], n_wires=10, smoothing=0.001183, relative_smoothing=False)"
+  policy_kwargs: "dict(net_arch=[64], n_wires=9, smoothing=0.001568, relative_smoothing=False, activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
   # Tuned: study thesis__wf__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/wf__ThesisTrackingObstacle-v0.log),
-  # trial 22 of 24, tuning seed 100, values to 4 digits.
+  # trial 39 of 48, tuning seed 100, values to 4 digits.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
   # (the top trial on seed 100 alone: 21); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos wf --tasks ThesisTrackingObstacle-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos wf --tasks ThesisTrackingObstacle-v0 --trials 24
+  # Command: python -m benchmarks.tune --mode thesis --algos wf --tasks ThesisTrackingObstacle-v0 --trials 48
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.8257
-  exploration_std: 0.2477
-  learning_rate: lin_0.01612
-  reward_scale: 0.6895
-  advantage_scaling: 0.5878
+  gamma: 0.8632
+  exploration_std: 0.3452
+  learning_rate: lin_0.01909
+  reward_scale: 0.2489
+  advantage_scaling: 0.3928
   online_target_tau: null
-  policy_kwargs: "dict(net_arch=[64], n_wires=8, smoothing=0.1422, relative_smoothing=False)"
+  policy_kwargs: "dict(net_arch=[64], n_wires=4, smoothing=0.1622, relative_smoothing=False, activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
   # Tuned: study thesis__wf__ThesisCartPole-v0 (benchmarks/studies/thesis/wf__ThesisCartPole-v0.log),
