@@ -6,7 +6,7 @@ ThesisTracking-v0:
   # trial 34 of 48, tuning seed 100, values to 4 digits.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
   # (the top trial on seed 100 alone: 47); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos cai --tasks ThesisTracking-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTracking-v0 --trials 24
+  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTracking-v0 --trials 48
   policy: MlpPolicy
   online: true
   learning_starts: 0
