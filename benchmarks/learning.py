@@ -47,6 +47,15 @@ def build_model(
     return model
 
 
+def add_diagnosis_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options the diagnosis scripts (``benchmarks.obstacle``, ``benchmarks.tracking``) share: which
+    methods to train with their shipped settings, on which seeds, in which mode, for how many steps."""
+    parser.add_argument("--methods", nargs="+", default=["CAI"], choices=[*THESIS_METHODS, *BASELINES])
+    parser.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
+    parser.add_argument("--mode", default="thesis", choices=["thesis", "replay"], help="the thesis methods' files")
+    parser.add_argument("--steps", type=int, default=100_000, help="training steps per run (> 0)")
+
+
 def run_one(
     method: str,
     env_id: str,

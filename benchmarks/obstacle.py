@@ -25,8 +25,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from benchmarks.configs import BASELINES, THESIS_METHODS
-from benchmarks.learning import build_model
+from benchmarks.configs import THESIS_METHODS
+from benchmarks.learning import add_diagnosis_arguments, build_model
 from sb3_contcontrol.envs import DetourPursuitPolicy, GreedyPursuitPolicy
 from sb3_contcontrol.envs.reference import crosses
 
@@ -91,12 +91,11 @@ def row(name: str, result: dict[str, float]) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--methods", nargs="+", default=["CAI"], choices=[*THESIS_METHODS, *BASELINES])
-    parser.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
-    parser.add_argument("--mode", default="thesis", choices=["thesis", "replay"], help="the thesis methods' files")
-    parser.add_argument("--steps", type=int, default=100_000)
+    add_diagnosis_arguments(parser)
     parser.add_argument("--teacher", type=float, default=0.0, help="share of training episodes detour pursuit leads")
     args = parser.parse_args()
+    if args.steps < 1:
+        parser.error(f"--steps must be a positive number of training steps, got {args.steps}")
 
     import torch as th
 

@@ -20,8 +20,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from benchmarks.configs import BASELINES, THESIS_METHODS
-from benchmarks.learning import build_model
+from benchmarks.configs import THESIS_METHODS
+from benchmarks.learning import add_diagnosis_arguments, build_model
 from sb3_contcontrol.envs import GreedyPursuitPolicy
 
 TASK = "ThesisTracking-v0"
@@ -69,10 +69,7 @@ def row(name: str, result: dict[str, float]) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--methods", nargs="+", default=["CAI"], choices=[*THESIS_METHODS, *BASELINES])
-    parser.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
-    parser.add_argument("--mode", default="thesis", choices=["thesis", "replay"], help="the thesis methods' files")
-    parser.add_argument("--steps", type=int, default=100_000)
+    add_diagnosis_arguments(parser)
     parser.add_argument("--near", type=float, default=0.3, help="the distance that ends the catch-up")
     args = parser.parse_args()
     if args.steps < 1:
