@@ -16,6 +16,11 @@ changes; its runs carry their ``overrides``, and the table shows the defaults on
 
 ``policy_kwargs`` may be given as rl-zoo3 writes it, a string (``--set
 policy_kwargs='"dict(activation_fn=nn.ReLU)"'``): it is parsed as the zoo's files are, without eval.
+
+``--classes DDPG`` is the reference for ADHDP's row: SB3's DDPG set up as ADHDP's defaults are (its
+networks, Gaussian exploration N(0, σ²) with ADHDP's σ; every other default is already the same,
+which a test checks), trained for the same 100,000 steps. Where it fails as ADHDP does, the
+defaults' method fails, not this project's implementation of it.
 """
 
 import argparse
@@ -30,6 +35,8 @@ import numpy as np
 from benchmarks.learning import append, load
 
 CLASSES = ("WireFitting", "ADHDP", "InterpolatingActors", "CAI")
+REFERENCES = ("DDPG",)
+STEPS = 100_000  # the budget of the thesis methods' learn()
 TASK = "ThesisCartPole-v0"
 RESULTS = Path(__file__).parent / "results"
 
@@ -51,6 +58,18 @@ def constructor_kwargs(overrides: dict | None) -> dict:
     return kwargs
 
 
+def ddpg_as_adhdp() -> dict:
+    """DDPG's keywords that make it ADHDP's plain constructor: ADHDP's networks and its Gaussian exploration."""
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    from sb3_contcontrol import ADHDP
+
+    adhdp = ADHDP("MlpPolicy", TASK)  # read off a plain constructor, so the two cannot drift apart
+    n_actions = adhdp.action_space.shape[0]
+    noise = NormalActionNoise(np.zeros(n_actions), np.full(n_actions, adhdp.exploration_std))
+    return {"action_noise": noise, "policy_kwargs": {"net_arch": list(adhdp.actor.net_arch)}}
+
+
 def run(name: str, seed: int, overrides: dict | None = None) -> dict:
     import torch as th
 
@@ -59,8 +78,14 @@ def run(name: str, seed: int, overrides: dict | None = None) -> dict:
 
     th.set_num_threads(1)
     start = time.perf_counter()
-    model = getattr(sb3_contcontrol, name)("MlpPolicy", TASK, seed=seed, **constructor_kwargs(overrides))
-    model.learn()
+    if name in REFERENCES:
+        from stable_baselines3 import DDPG
+
+        model = DDPG("MlpPolicy", TASK, seed=seed, **{**ddpg_as_adhdp(), **constructor_kwargs(overrides)})
+        model.learn(STEPS)
+    else:
+        model = getattr(sb3_contcontrol, name)("MlpPolicy", TASK, seed=seed, **constructor_kwargs(overrides))
+        model.learn()
     scores = evaluate(model, TASK, n_episodes=10)
     return {
         "class": name,
@@ -85,7 +110,7 @@ def plan(records: list[dict], classes: list[str], seeds: range, overrides: dict)
 def table(records: list[dict]) -> str:
     """The defaults' scores per class: evaluation seeds (below 100) and no overrides only."""
     lines = ["| class | seeds | median | mean ± std | per seed |", "| --- | --- | --- | --- | --- |"]
-    for name in CLASSES:
+    for name in (*CLASSES, *REFERENCES):
         runs = [r for r in records if r["class"] == name and not r.get("overrides") and r["seed"] < 100]
         runs.sort(key=lambda r: r["seed"])
         if runs:
@@ -100,7 +125,7 @@ def table(records: list[dict]) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--classes", nargs="+", default=list(CLASSES), choices=CLASSES)
+    parser.add_argument("--classes", nargs="+", default=list(CLASSES), choices=[*CLASSES, *REFERENCES])
     parser.add_argument("--seeds", type=int, default=5, help="seeds FIRST .. FIRST + N - 1")
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--set", nargs="*", default=[], help="a candidate default, as key=json")

@@ -431,3 +431,26 @@ def test_tracking_anatomy_separates_catching_up_from_following():
     assert 0.25 <= fast["speed"] <= 0.25 * np.sqrt(2) + 1e-9  # the larger axis at full speed
     assert slow["speed"] == pytest.approx(0.4 * fast["speed"], rel=0.2)
     assert slow["score"] < fast["score"]
+
+
+def test_the_ddpg_reference_is_set_up_as_adhdps_plain_constructor():
+    import torch as th
+    from stable_baselines3 import DDPG
+
+    from benchmarks.defaults import TASK, ddpg_as_adhdp
+    from sb3_contcontrol import ADHDP
+
+    adhdp, ddpg = ADHDP("MlpPolicy", TASK), DDPG("MlpPolicy", TASK, **ddpg_as_adhdp())
+    for name in ("buffer_size", "learning_starts", "batch_size", "tau", "gamma", "gradient_steps"):
+        assert getattr(ddpg, name) == getattr(adhdp, name), name
+    assert ddpg.learning_rate == adhdp.learning_rate
+    assert ddpg.train_freq.frequency == adhdp.train_freq.frequency
+    assert ddpg.action_noise._sigma.tolist() == [adhdp.exploration_std]
+
+    def hidden(module):  # the layers before the output layer: sizes and activations
+        leaves = [m for m in module.modules() if not list(m.children()) and not isinstance(m, th.nn.Flatten)]
+        shown = [(type(m).__name__, getattr(m, "out_features", None)) for m in leaves]
+        return shown[: max(i for i, (name, _) in enumerate(shown) if name == "Linear")]
+
+    assert hidden(ddpg.actor) == hidden(adhdp.actor) == [("Linear", 64), ("ReLU", None)] * 2
+    assert hidden(ddpg.critic) == hidden(adhdp.critic)
