@@ -179,8 +179,9 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
     command = f"python -m benchmarks.tune --mode {mode} --algos {algo} --tasks {task} --trials {trials}"
     if validation is not None:
         seeds = " ".join(str(seed) for seed in validation["seeds"])
+        rule = "the most runs solved, then the best mean" if "solved" in validation else "the best mean"
         chosen_by = [
-            f"  # Chosen by validation: the top trials trained again on tuning seeds {seeds}, the best mean",
+            f"  # Chosen by validation: the top trials trained again on tuning seeds {seeds}, {rule}",
             f"  # (the top trial on seed 100 alone: {study.best_trial.number}); python -m benchmarks.tune --validate"
             f" {validation['top']} --validation-seeds {seeds} --mode {mode} --algos {algo} --tasks {task}",
         ]
@@ -261,7 +262,8 @@ def validate(
 ) -> tuple[int | str, dict[int | str, float]]:
     """Train the study's ``top`` best trials (and the queued shipped settings) again on other tuning
     seeds, ``benchmarks.learning``'s protocol (10 greedy episodes), and choose the trial with the best
-    mean final score: one tuning seed per trial favours the lucky trial (docs/benchmarks.md). The runs are kept in
+    mean final score (on the cart pole, whose target counts solved runs: the most runs solved, then
+    the best mean): one tuning seed per trial favours the lucky trial (docs/benchmarks.md). The runs are kept in
     ``benchmarks/studies/MODE/ALGO__TASK.validation.jsonl`` (a finished run is not run again) and the
     choice in the study's user attribute ``validation``, which :func:`apply_best` then follows.
 
@@ -274,6 +276,7 @@ def validate(
 
     from benchmarks import learning
     from benchmarks.configs import THESIS_METHODS
+    from benchmarks.scoring import CART_POLE_TASKS
     from sb3_contcontrol.zoo.config import config_file, policy_kwargs_text
     from sb3_contcontrol.zoo.hyperparams_opt import convert_params
 
@@ -323,13 +326,27 @@ def validate(
         trial.number: float(np.mean([r["final_score"] for r in records if r["trial"] == trial.number]))
         for trial in candidates
     }
+    current = {learning.planned_key(method, task, seed, steps, mode, None) for seed in seeds}
     if entry_as_is:  # its runs of the file's current entry (an entry since replaced does not count)
-        current = {learning.planned_key(method, task, seed, steps, mode, None) for seed in seeds}
         scores = [r["final_score"] for r in records if r["trial"] == SHIPPED and learning.key(r) in current]
         means[SHIPPED] = float(np.mean(scores))
-    chosen = max(means, key=lambda number: means[number])
-    study.set_user_attr("validation", {"top": top, "seeds": seeds, "steps": steps, "means": means, "chosen": chosen})
+    attributes = {"top": top, "seeds": seeds, "steps": steps, "means": means}
+    if task in CART_POLE_TASKS:  # its target counts solved runs: the most seeds solved first, then the mean
+        solved = {number: _solved_share(records, number, current if number == SHIPPED else None) for number in means}
+        chosen = max(means, key=lambda number: (solved[number], means[number]))
+        attributes["solved"] = solved
+    else:
+        chosen = max(means, key=lambda number: means[number])
+    study.set_user_attr("validation", {**attributes, "chosen": chosen})
     return chosen, means
+
+
+def _solved_share(records: list[dict], number: int | str, current: set | None) -> float:
+    """The share of a candidate's validation runs that solved the task (``current``: the keys that count)."""
+    from benchmarks import learning
+
+    runs = [r for r in records if r["trial"] == number and (current is None or learning.key(r) in current)]
+    return float(np.mean([bool(r.get("solved")) for r in runs]))
 
 
 def main() -> None:

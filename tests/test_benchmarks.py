@@ -217,17 +217,17 @@ def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monke
     assert load_entry(file, "ThesisCartPole-v0") == original and "kept as they are" in file.read_text()
 
 
-def _empty_cai_tracking_study(tmp_path, monkeypatch):
-    """A new thesis-mode CAI tracking study in a journal under ``tmp_path`` (tune's STUDIES moved there)."""
+def _empty_cai_tracking_study(tmp_path, monkeypatch, task="ThesisTracking-v0"):
+    """A new thesis-mode CAI study of ``task`` in a journal under ``tmp_path`` (tune's STUDIES moved there)."""
     import optuna
 
     from benchmarks import tune
 
     monkeypatch.setattr(tune, "STUDIES", tmp_path / "studies")
-    path = tune.journal("thesis", "cai", "ThesisTracking-v0")
+    path = tune.journal("thesis", "cai", task)
     path.parent.mkdir(parents=True)
     storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
-    study = optuna.create_study(study_name="thesis__cai__ThesisTracking-v0", storage=storage, direction="maximize")
+    study = optuna.create_study(study_name=f"thesis__cai__{task}", storage=storage, direction="maximize")
     return path, study
 
 
@@ -269,6 +269,33 @@ def test_validation_trains_the_top_trials_on_other_tuning_seeds_and_apply_follow
     assert chosen == 1 and rate == 1e-05 and "Chosen by validation" in text  # a float, also when small (1.0e-05)
     chosen, rate, text = validate_with({0: -3.0, 1: -2.0, "shipped": -1.0})
     assert chosen == "shipped" and rate == shipped_rate and "validated better than its top trials" in text
+
+
+def test_cart_pole_validation_chooses_the_trial_that_solves_most_seeds(tmp_path, monkeypatch):
+    from benchmarks import tune
+    from sb3_contcontrol.zoo.hyperparams_opt import sampler
+
+    task = "ThesisCartPole-v0"
+    path, study = _empty_cai_tracking_study(tmp_path, monkeypatch, task)
+    for value, rate in ((1000.0, 0.02), (900.0, 0.002)):
+        values = {"learning_rate": rate, "lr_schedule": "constant", "actor_rate_ratio": 1.0, "one_minus_gamma": 0.05}
+        study.enqueue_trial({**values, "exploration_std": 0.1, "net_arch": "32", "reward_scale": 1.0})
+        trial = study.ask()
+        sampler("cai")(trial, 1, 1, {})
+        study.tell(trial, value)
+    tune.validate("thesis", "cai", task, top=2, seeds=[101, 102], steps=200)
+    out = path.with_suffix(".validation.jsonl")
+    records = [json.loads(line) for line in out.read_text().splitlines()]
+    # trial 0 solves one seed of two (mean 700), trial 1 none, though its mean is higher (900)
+    scores = {(0, 101): 1000.0, (0, 102): 400.0, (1, 101): 950.0, (1, 102): 850.0}
+    lines = []
+    for r in records:
+        score = scores.get((r["trial"], r["seed"]), 100.0)  # the file's entry, run as it is: far behind
+        lines.append(json.dumps({**r, "final_score": score, "solved": score >= 1000.0}))
+    out.write_text("\n".join(lines) + "\n")
+    chosen, means = tune.validate("thesis", "cai", task, top=2, seeds=[101, 102], steps=200)
+    assert means[1] > means[0] and chosen == 0
+    assert study.user_attrs["validation"]["solved"]["0"] == 0.5  # JSON keys
 
 
 def test_validation_always_weighs_the_files_entry_as_the_trial_that_holds_it(tmp_path, monkeypatch):

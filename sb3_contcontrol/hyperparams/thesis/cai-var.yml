@@ -35,9 +35,9 @@ ThesisTrackingObstacle-v0:
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisCartPole-v0:
-  # Tuned: study thesis__cai-var__ThesisCartPole-v0 (benchmarks/studies/thesis/cai-var__ThesisCartPole-v0.log),
-  # trial 16 of 25, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106 107 108 109 110 111 112, the best mean
+  # Study thesis__cai-var__ThesisCartPole-v0 (benchmarks/studies/thesis/cai-var__ThesisCartPole-v0.log): its chosen trial of 25
+  # (trial 3) is these settings, queued first; kept as they are.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106 107 108 109 110 111 112, the most runs solved, then the best mean
   # (the top trial on seed 100 alone: 3); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 107 108 109 110 111 112 --mode thesis --algos cai-var --tasks ThesisCartPole-v0
   # Command: python -m benchmarks.tune --mode thesis --algos cai-var --tasks ThesisCartPole-v0 --trials 24
   policy: MlpPolicy
@@ -46,12 +46,9 @@ ThesisCartPole-v0:
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.9924
-  exploration_std: 0.1534
-  learning_rate: 0.001231
-  actor_learning_rate: 0.00101
-  reward_scale: 1.338
-  variance_rate: 0.0002015
+  gamma: 0.99
+  exploration_std: 0.3  # tuned for CAI, seeds 100-101
+  learning_rate: 0.01
   policy_kwargs: "dict(net_arch=[64])"
   env_kwargs:
     reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps
