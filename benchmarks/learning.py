@@ -53,7 +53,15 @@ def add_diagnosis_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--methods", nargs="+", default=["CAI"], choices=[*THESIS_METHODS, *BASELINES])
     parser.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
     parser.add_argument("--mode", default="thesis", choices=["thesis", "replay"], help="the thesis methods' files")
-    parser.add_argument("--steps", type=int, default=100_000, help="training steps per run (> 0)")
+    parser.add_argument("--steps", type=_training_steps, default=100_000, help="training steps per run (> 0)")
+
+
+def _training_steps(text: str) -> int:
+    """``--steps``: a positive whole number of training steps (argparse names the option on error)."""
+    steps = int(text)
+    if steps < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive number of training steps, got {steps}")
+    return steps
 
 
 def run_one(

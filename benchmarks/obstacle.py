@@ -94,8 +94,6 @@ def main() -> None:
     add_diagnosis_arguments(parser)
     parser.add_argument("--teacher", type=float, default=0.0, help="share of training episodes detour pursuit leads")
     args = parser.parse_args()
-    if args.steps < 1:
-        parser.error(f"--steps must be a positive number of training steps, got {args.steps}")
 
     import torch as th
 

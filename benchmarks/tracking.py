@@ -72,8 +72,6 @@ def main() -> None:
     add_diagnosis_arguments(parser)
     parser.add_argument("--near", type=float, default=0.3, help="the distance that ends the catch-up")
     args = parser.parse_args()
-    if args.steps < 1:
-        parser.error(f"--steps must be a positive number of training steps, got {args.steps}")
     if args.near <= 0:
         parser.error(f"--near must be a positive distance, got {args.near}")
 
