@@ -109,6 +109,12 @@ def test_cai_variance_rate_out_of_range():
         CAI("MlpPolicy", "ThesisCartPole-v0", variance=True, variance_rate=0.0)
 
 
+def test_cai_improve_toward_unknown():
+    expected = r"improve_toward='clipped' is unknown: expected one of \('executed', 'sampled'\)"
+    with pytest.raises(ValueError, match=expected):
+        CAI("MlpPolicy", "ThesisCartPole-v0", improve_toward="clipped")
+
+
 def test_thesis_mode_refuses_dropout():
     from stable_baselines3.common.torch_layers import FlattenExtractor
 

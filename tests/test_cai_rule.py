@@ -176,3 +176,33 @@ def test_replay_mode_target_uses_the_target_network_and_stops_at_terminals(done)
     # SGD on ½ mean (V(s) - target)² over four copies of one transition: θ + α (target - V(s)) ∂V/∂θ.
     for before, grad, after in zip(critic_before.parameters(), grads, model.critic.parameters(), strict=True):
         th.testing.assert_close(after, before + 0.05 * (target - float(value.detach())) * grad)
+
+
+@pytest.mark.parametrize("improve_toward", ["executed", "sampled"])
+def test_improve_toward_is_the_executed_action_or_the_sample_before_the_clip(improve_toward):
+    # σ = 3: most samples fall outside [-1, 1]. The env runs the clipped action either way; the actor's
+    # target a is that clipped action ("executed") or the sample itself ("sampled").
+    model = online_model(CAI, improve_toward=improve_toward, exploration_std=3.0, learning_starts=0)
+    model._last_obs = np.asarray([S], dtype=np.float32)
+    np.random.seed(1)
+    env_action, stored = model._sample_action(0, None, 1)
+    with th.no_grad():
+        center = model.actor(tensor(S)).clamp(-1.0, 1.0).numpy()
+    np.random.seed(1)
+    sample = center + np.random.normal(0.0, 3.0, center.shape)
+    assert np.abs(sample).max() > 1  # this draw is clipped
+    np.testing.assert_allclose(env_action, model.policy.unscale_action(np.clip(sample, -1, 1)), rtol=1e-6)
+    np.testing.assert_allclose(stored, sample if improve_toward == "sampled" else np.clip(sample, -1, 1), rtol=1e-6)
+
+    # and what learn() hands the update is that stored action
+    seen = []
+    train = model.train
+
+    def recording_train(*args, **kwargs):
+        seen.append(model._online_transition[1].copy())
+        train(*args, **kwargs)
+
+    model.train = recording_train
+    model.learn(20)
+    largest = np.abs(np.concatenate(seen)).max()
+    assert (largest > 1) if improve_toward == "sampled" else (largest <= 1)

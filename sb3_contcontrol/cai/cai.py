@@ -15,6 +15,8 @@ from sb3_contcontrol.common.closed_form import mse_loss_backward, set_gradients
 from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
 from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
 
+IMPROVE_TOWARD = ("executed", "sampled")
+
 
 class CAI(ThesisOffPolicyAlgorithm):
     """Critic Actor Improvement: a state-value critic and an actor that moves toward an action
@@ -33,6 +35,11 @@ class CAI(ThesisOffPolicyAlgorithm):
     ⌈δ / √var⌉ times (in a minibatch, each sample's actor loss is weighted by that count).
     The variance is updated before the count is taken, so the count is at most ⌈1 / √β_v⌉.
 
+    The a the actor moves toward is the action executed, clipped to the action bounds (the default,
+    the rule as written), or with ``improve_toward="sampled"`` the exploration sample before that clip:
+    near a bound, clipped targets average inside it, so the actor's greedy action settles short of
+    the bound (docs/cai.md, "Tracking: the last tenth").
+
     Takes every keyword of :class:`~sb3_contcontrol.common.off_policy.ThesisOffPolicyAlgorithm`
     (exploration, delayed actor updates, thesis/replay mode) with its defaults; the most used are
     listed below, with CAI's own two. Presets: ``CAI("MlpPolicy", env, **CAI.presets["thesis"])`` or ``["replay"]``.
@@ -44,6 +51,9 @@ class CAI(ThesisOffPolicyAlgorithm):
     :param online: thesis mode (one SGD update per step, no replay, no target network) or replay mode
     :param variance: CACLA+Var: repeat (or weight) actor updates by ⌈δ / √var⌉
     :param variance_rate: β_v, the step size of the running variance of δ, in (0, 1]
+    :param improve_toward: what the actor moves toward when δ > 0: ``"executed"``, the action the env ran
+        (clipped to [-1, 1] in the scaled space), or ``"sampled"``, the exploration sample before the
+        clip (it may lie outside [-1, 1]; the actor's output is clipped when executed either way)
     :param buffer_size: size of the replay buffer (replay mode)
     :param learning_starts: steps of random actions before learning starts
     :param batch_size: minibatch size (replay mode)
@@ -69,18 +79,26 @@ class CAI(ThesisOffPolicyAlgorithm):
         learning_rate: float | Schedule = 1e-3,
         variance: bool = False,
         variance_rate: float = 0.001,
+        improve_toward: str = "executed",
         _init_setup_model: bool = True,
         **kwargs: Any,
     ) -> None:
         if not (isinstance(variance_rate, (int, float)) and 0 < variance_rate <= 1):
             raise ValueError(f"variance_rate={variance_rate!r} is out of range: expected a number in (0, 1]")
+        if improve_toward not in IMPROVE_TOWARD:
+            raise ValueError(f"improve_toward={improve_toward!r} is unknown: expected one of {IMPROVE_TOWARD}")
         # The variance state must exist before the model is set up, so setup waits until it does.
         super().__init__(policy, env, learning_rate, _init_setup_model=False, **kwargs)
         self.variance = variance
         self.variance_rate = float(variance_rate)
         self.td_error_variance = 1.0
+        self.improve_toward = improve_toward
         if _init_setup_model:
             self._setup_model()
+
+    def _stored_action(self, sampled: np.ndarray, executed: np.ndarray) -> np.ndarray:
+        """The actor's target a: the executed action, or (``improve_toward="sampled"``) the sample before the clip."""
+        return sampled.astype(np.float32) if self.improve_toward == "sampled" else executed
 
     def _actor_update_counts(self, td_error: np.ndarray) -> np.ndarray:
         """How many times each sample moves the actor: 0 if δ ≤ 0, else 1, or ⌈δ / √var⌉ with ``variance``."""

@@ -356,8 +356,13 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         if action_noise is not None:
             scaled_action = scaled_action + action_noise()
         # np.clip(scaled_action, -1, 1) without np.clip's Python wrapper: the same numbers
-        buffer_action = np.minimum(np.maximum(scaled_action, -1.0), 1.0).astype(np.float32)
-        return self.policy.unscale_action(buffer_action), buffer_action
+        executed = np.minimum(np.maximum(scaled_action, -1.0), 1.0).astype(np.float32)
+        return self.policy.unscale_action(executed), self._stored_action(scaled_action, executed)
+
+    def _stored_action(self, sampled: np.ndarray, executed: np.ndarray) -> np.ndarray:
+        """The action the update learns from, in the scaled space: the executed one, clipped to [-1, 1]
+        (CAI can keep the sample from before the clip instead)."""
+        return executed
 
     def _actor_action(self, observation: th.Tensor) -> th.Tensor:
         """A(s), unclipped and detached: through the actor's closed form when it has one (the same numbers)."""
