@@ -216,6 +216,14 @@ def test_a_warm_start_keeps_the_files_hidden_units():
     assert shipped_params(replay, "cai", online=False)["activation_fn"] == "tanh"
 
 
+def test_a_warm_start_keeps_cais_target_action():
+    entry = {"learning_rate": 0.03, "gamma": 0.9, "exploration_std": 0.1, "policy_kwargs": "dict(net_arch=[64])"}
+    assert shipped_params({**entry, "improve_toward": "sampled"}, "cai")["improve_toward"] == "sampled"
+    assert shipped_params(entry, "cai-var")["improve_toward"] == "executed"  # the constructor's default
+    assert convert_params(shipped_params({**entry, "improve_toward": "sampled"}, "cai"))["improve_toward"] == "sampled"
+    assert "improve_toward" not in shipped_params(entry, "adhdp")  # CAI's own
+
+
 # ---- one source of truth --------------------------------------------------------------------
 
 

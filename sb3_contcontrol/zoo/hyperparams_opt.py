@@ -18,6 +18,8 @@ every method
     replay mode: ``batch_size`` 2^5 .. 2^9, ``tau`` log-uniform in [0.001, 0.05]
 the methods with an actor (all but Wire Fitting)
     β/α (``actor_rate_ratio``) log-uniform in [0.01, 1]; β follows α's schedule
+CAI and CACLA+Var
+    ``improve_toward`` executed or sampled (the actor's target action, before or after the clip)
 CACLA+Var
     ``variance_rate`` (β_v) log-uniform in [1e-4, 0.1]
 Wire Fitting
@@ -72,7 +74,7 @@ def convert_params(params: dict[str, Any]) -> dict[str, Any]:
 
         policy_kwargs["activation_fn"] = getattr(nn, ACTIVATIONS[params.pop("activation_fn")])
     hyperparams["policy_kwargs"] = policy_kwargs
-    hyperparams.update(params)  # exploration_std or the ε schedule, reward_scale, tau, variance_rate, actor_rule
+    hyperparams.update(params)  # exploration_std or the ε schedule, reward_scale, tau, variance_rate, actor_rule, ...
     return hyperparams
 
 
@@ -105,6 +107,8 @@ def sample_params(
     if not online:
         trial.suggest_int("batch_size_pow", 5, 9)
         trial.suggest_float("tau", 0.001, 0.05, log=True)
+    if algo in ("cai", "cai-var"):
+        trial.suggest_categorical("improve_toward", ["executed", "sampled"])
     if algo == "cai-var":
         trial.suggest_float("variance_rate", 1e-4, 0.1, log=True)
     if algo == "wf":
@@ -210,6 +214,8 @@ def shipped_params(
             raise ValueError(f"batch_size={batch_size}: the search space has powers of 2 only")
         params["batch_size_pow"] = batch_size.bit_length() - 1
         params["tau"] = float(defaults["tau"])
+    if algo in ("cai", "cai-var"):
+        params["improve_toward"] = str(defaults["improve_toward"])
     if algo == "cai-var":
         params["variance_rate"] = float(defaults["variance_rate"])
     if algo == "wf":
