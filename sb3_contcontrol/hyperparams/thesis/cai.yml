@@ -17,6 +17,7 @@ ThesisTracking-v0:
   learning_rate: lin_0.01194
   actor_learning_rate: lin_0.006973
   reward_scale: 58.49
+  improve_toward: sampled  # chosen on tuning seeds 100-108, -0.258 against -0.291 (docs/cai.md)
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisTrackingObstacle-v0:
@@ -35,6 +36,7 @@ ThesisTrackingObstacle-v0:
   learning_rate: 0.02626
   actor_learning_rate: 0.005618
   reward_scale: 0.9128
+  improve_toward: sampled  # chosen on tuning seeds 100-108, -1.727 against -1.784 (docs/cai.md)
   policy_kwargs: "dict(net_arch=[64], activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
