@@ -190,10 +190,10 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
     # The queued shipped trial is "kept" only while the file still holds it: an entry written since
     # (an earlier apply) is replaced by the trial's values like any other chosen trial's.
     still_shipped = best is not None and "shipped" in best.user_attrs and _holds(file, task, algo, mode, best.params)
-    if best is None:  # the file's entry, outside the search space, validated best
+    if best is None:  # the file's entry, not one of the study's trials, validated best
         mark = [
-            f"  # Study {study.study_name} ({shown}), {len(study.trials)} trials: these settings (outside",
-            "  # its search space) validated better than its top trials; kept as they are.",
+            f"  # Study {study.study_name} ({shown}), {len(study.trials)} trials: these settings (not",
+            "  # one of its trials) validated better than its top trials; kept as they are.",
             *chosen_by,
             f"  # Command: {command}",
         ]

@@ -2,11 +2,11 @@
 # rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see docs/benchmarks.md).
 
 ThesisTracking-v0:
-  # Tuned: study thesis__cai__ThesisTracking-v0 (benchmarks/studies/thesis/cai__ThesisTracking-v0.log),
-  # trial 34 of 48, tuning seed 100, values to 4 digits.
+  # Study thesis__cai__ThesisTracking-v0 (benchmarks/studies/thesis/cai__ThesisTracking-v0.log), 72 trials: these settings (not
+  # one of its trials) validated better than its top trials; kept as they are.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
-  # (the top trial on seed 100 alone: 47); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos cai --tasks ThesisTracking-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTracking-v0 --trials 48
+  # (the top trial on seed 100 alone: 57); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos cai --tasks ThesisTracking-v0
+  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTracking-v0 --trials 72
   policy: MlpPolicy
   online: true
   learning_starts: 0
@@ -17,7 +17,7 @@ ThesisTracking-v0:
   learning_rate: lin_0.01194
   actor_learning_rate: lin_0.006973
   reward_scale: 58.49
-  improve_toward: sampled  # chosen on tuning seeds 100-108, -0.258 against -0.291 (docs/cai.md)
+  improve_toward: sampled  # added to trial 34 (of 48) on tuning seeds 100-108: -0.258 against -0.291 (docs/cai.md)
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisTrackingObstacle-v0:
