@@ -42,7 +42,7 @@ class CAI(ThesisOffPolicyAlgorithm):
 
     Takes every keyword of :class:`~sb3_contcontrol.common.off_policy.ThesisOffPolicyAlgorithm`
     (exploration, delayed actor updates, thesis/replay mode) with its defaults; the most used are
-    listed below, with CAI's own two. Presets: ``CAI("MlpPolicy", env, **CAI.presets["thesis"])`` or ``["replay"]``.
+    listed below, with CAI's own three. Presets: ``CAI("MlpPolicy", env, **CAI.presets["thesis"])`` or ``["replay"]``.
 
     :param policy: the policy model to use (``"MlpPolicy"``)
     :param env: the environment to learn from (if registered in Gym, can be str)
