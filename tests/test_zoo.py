@@ -153,6 +153,23 @@ def test_a_tiny_study_tunes_and_its_trial_trains(in_tmp):
         assert model.learning_starts == 5  # the command's -params still apply
 
 
+@pytest.mark.parametrize("mode, replay_space", [("replay", True), ("thesis", False)])
+def test_a_study_searches_its_modes_space(in_tmp, mode, replay_space):
+    """The trials of a study on a mode's file draw from that mode's ranges: Adam's learning rates,
+    minibatch sizes and τ in replay mode (building the model once must not put thesis mode's back)."""
+    storage = in_tmp / "study.log"
+    zoo("train", "--algo", "cai", "--env", "ThesisTracking-v0", "--mode", mode, "-optimize", "--n-trials", 1,
+        "-n", 200, "--n-evaluations", 1, "--eval-episodes", 1, "--seed", 100, "--storage", storage,
+        "--study-name", "space", "--no-optim-plots", "-params", "learning_starts:50")  # fmt: skip
+    study = optuna.load_study(
+        study_name="space",
+        storage=optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(storage))),
+    )
+    trial = study.trials[0]
+    assert ({"batch_size_pow", "tau"} <= set(trial.params)) == replay_space
+    assert trial.distributions["learning_rate"].high == (3e-3 if replay_space else 0.1)
+
+
 @pytest.mark.parametrize("algo", THESIS_ALGOS)
 @pytest.mark.parametrize("online, exploration", [(True, "gaussian"), (False, "epsilon_greedy")])
 def test_samplers_give_keywords_the_algorithm_takes(algo, online, exploration):

@@ -71,7 +71,8 @@ def register(online: bool = True, exploration: str | None = "gaussian") -> None:
 
 
 def _algorithm(algo: str) -> type:
-    register()
+    if not all(ALGOS.get(name) is algorithm for name, algorithm in ALGORITHMS.items()):
+        register()  # only when missing: registering again would put thesis mode's samplers back
     if algo not in ALGOS:
         raise ConfigError(f"unknown algo {algo!r}: the thesis's methods are {list(THESIS_ALGOS)}")
     return ALGOS[algo]
