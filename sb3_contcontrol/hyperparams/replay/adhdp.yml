@@ -1,16 +1,23 @@
 # Replay mode (SB3's replay buffer, Adam, Polyak targets): ADHDP (adhdp; adhdp-delayed.yml is the delayed version). Untuned defaults; rl-zoo3's format.
 
 ThesisTracking-v0:
+  # Tuned: study replay__adhdp__ThesisTracking-v0 (benchmarks/studies/replay/adhdp__ThesisTracking-v0.log),
+  # trial 21 of 24, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
+  # (the top trial on seed 100 alone: 22); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode replay --algos adhdp --tasks ThesisTracking-v0
+  # Command: python -m benchmarks.tune --mode replay --algos adhdp --tasks ThesisTracking-v0 --trials 24
   policy: MlpPolicy
-  learning_rate: 0.001
+  learning_rate: 0.005376
   buffer_size: 100000
   batch_size: 64
   learning_starts: 1000
   tau: 0.005
   n_timesteps: 100000
-  gamma: 0.95
-  exploration_std: 0.1
-  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (docs/adhdp.md), tracking
+  gamma: 0.8777
+  exploration_std: 0.2322
+  actor_learning_rate: 7.402e-05
+  reward_scale: 253.3
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
