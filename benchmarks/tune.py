@@ -173,7 +173,7 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
     start = lines.index(f"{task}:")
     end = next((i for i in range(start + 1, len(lines)) if not lines[i].strip()), len(lines))
     marks = ("  # Tuned", "  # Study", "  # best of", "  # trial", "  # (trial", "  # Command", "  # Chosen")
-    marks += ("  # (the top", "  # its search space")
+    marks += ("  # (the top", "  # its search space", "  # one of its trials)")
     body = [line for line in lines[start + 1 : end] if not line.startswith(marks)]
     shown = f"benchmarks/studies/{mode}/{algo}__{task}.log"
     command = f"python -m benchmarks.tune --mode {mode} --algos {algo} --tasks {task} --trials {trials}"
@@ -298,6 +298,7 @@ def validate(
     out = path.with_suffix(".validation.jsonl")
     done = {learning.key(record) for record in learning.load(out)}
     plan = []
+    counted: dict[int | str, set] = {}  # each candidate's runs that count: these seeds, its settings as they are now
     for trial in candidates:
         overrides = convert_params(trial.params)
         if any(isinstance(value, type) for value in overrides["policy_kwargs"].values()):
@@ -305,6 +306,7 @@ def validate(
             # plain dict, the form their validation runs were recorded under).
             overrides["policy_kwargs"] = policy_kwargs_text(overrides["policy_kwargs"])
         overrides = json.loads(json.dumps(overrides))
+        counted[trial.number] = {learning.planned_key(method, task, seed, steps, mode, overrides) for seed in seeds}
         for seed in seeds:
             if learning.planned_key(method, task, seed, steps, mode, overrides) not in done:
                 plan.append((trial.number, overrides, seed))
@@ -321,18 +323,18 @@ def validate(
         }
         for future in as_completed(futures):
             learning.append(out, {**future.result(), "trial": futures[future]})
+    # A trial's older runs under other settings (the file changed a key the trial does not set) or on
+    # other seeds do not count, nor do runs of an entry since replaced.
+    if entry_as_is:
+        counted[SHIPPED] = {learning.planned_key(method, task, seed, steps, mode, None) for seed in seeds}
     records = [record for record in learning.load(out) if record.get("steps") == steps]
     means: dict[int | str, float] = {
-        trial.number: float(np.mean([r["final_score"] for r in records if r["trial"] == trial.number]))
-        for trial in candidates
+        number: float(np.mean([r["final_score"] for r in records if r["trial"] == number and learning.key(r) in keys]))
+        for number, keys in counted.items()
     }
-    current = {learning.planned_key(method, task, seed, steps, mode, None) for seed in seeds}
-    if entry_as_is:  # its runs of the file's current entry (an entry since replaced does not count)
-        scores = [r["final_score"] for r in records if r["trial"] == SHIPPED and learning.key(r) in current]
-        means[SHIPPED] = float(np.mean(scores))
     attributes = {"top": top, "seeds": seeds, "steps": steps, "means": means}
     if task in CART_POLE_TASKS:  # its target counts solved runs: the most seeds solved first, then the mean
-        solved = {number: _solved_share(records, number, current if number == SHIPPED else None) for number in means}
+        solved = {number: _solved_share(records, number, counted[number]) for number in means}
         chosen = max(means, key=lambda number: (solved[number], means[number]))
         attributes["solved"] = solved
     else:
@@ -341,11 +343,11 @@ def validate(
     return chosen, means
 
 
-def _solved_share(records: list[dict], number: int | str, current: set | None) -> float:
-    """The share of a candidate's validation runs that solved the task (``current``: the keys that count)."""
+def _solved_share(records: list[dict], number: int | str, counted: set) -> float:
+    """The share of a candidate's validation runs that solved the task (``counted``: the keys that count)."""
     from benchmarks import learning
 
-    runs = [r for r in records if r["trial"] == number and (current is None or learning.key(r) in current)]
+    runs = [r for r in records if r["trial"] == number and learning.key(r) in counted]
     return float(np.mean([bool(r.get("solved")) for r in runs]))
 
 

@@ -254,13 +254,22 @@ def test_validation_trains_the_top_trials_on_other_tuning_seeds_and_apply_follow
     records = [json.loads(line) for line in out.read_text().splitlines()]
     assert sorted((str(r["trial"]), r["seed"]) for r in records) == [("0", 101), ("1", 101), ("shipped", 101)]
     assert tune.validate("thesis", "cai", "ThesisTracking-v0", top=2, seeds=[101], steps=200) == (chosen, means)
+    # A trial's run under other settings (the file has since changed a key the trial does not set) or
+    # on a seed not asked for does not count toward its mean.
+    flipped = {"sampled": "executed"}.get(records[0]["settings"].get("improve_toward"), "sampled")
+    stale = {**records[0], "settings": {**records[0]["settings"], "improve_toward": flipped}, "final_score": 99.0}
+    other_seed = {**records[0], "seed": 102, "final_score": 99.0}
+    out.write_text(out.read_text() + json.dumps(stale) + "\n" + json.dumps(other_seed) + "\n")
+    assert tune.validate("thesis", "cai", "ThesisTracking-v0", top=2, seeds=[101], steps=200) == (chosen, means)
+    out.write_text("\n".join(json.dumps(r) for r in records) + "\n")
     shipped_rate = load_entry(config_file("cai"), "ThesisTracking-v0")["learning_rate"]
 
-    def validate_with(scores):  # the runs on file, their scores replaced: no run is redone
+    def validate_with(scores, fresh=True):  # the runs on file, their scores replaced: no run is redone
         lines = [json.dumps({**r, "final_score": scores[r["trial"]]}) for r in records]
         out.write_text("\n".join(lines) + "\n")
         file = tmp_path / "cai.yml"
-        shutil.copy(config_file("cai"), file)
+        if fresh:
+            shutil.copy(config_file("cai"), file)
         result = tune.validate("thesis", "cai", "ThesisTracking-v0", top=2, seeds=[101], steps=200)
         tune.apply_best("thesis", "cai", "ThesisTracking-v0", 24, file)
         return result[0], load_entry(file, "ThesisTracking-v0")["learning_rate"], file.read_text()
@@ -269,6 +278,8 @@ def test_validation_trains_the_top_trials_on_other_tuning_seeds_and_apply_follow
     assert chosen == 1 and rate == 1e-05 and "Chosen by validation" in text  # a float, also when small (1.0e-05)
     chosen, rate, text = validate_with({0: -3.0, 1: -2.0, "shipped": -1.0})
     assert chosen == "shipped" and rate == shipped_rate and "validated better than its top trials" in text
+    chosen, rate, text = validate_with({0: -3.0, 1: -2.0, "shipped": -4.0}, fresh=False)  # over the "kept" mark
+    assert chosen == 1 and rate == 1e-05 and "kept" not in text.split("ThesisTrackingObstacle-v0:")[0]
 
 
 def test_cart_pole_validation_chooses_the_trial_that_solves_most_seeds(tmp_path, monkeypatch):
