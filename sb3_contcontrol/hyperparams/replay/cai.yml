@@ -1,7 +1,7 @@
 # Replay mode (SB3's replay buffer, Adam, Polyak targets): Critic Actor Improvement (cai; cai-var.yml is CACLA+Var). Untuned defaults; rl-zoo3's format.
 
 ThesisTracking-v0:
-  # Tuned: study replay__cai__ThesisTracking-v0 (benchmarks/studies/replay/cai__ThesisTracking-v0.log),
+  # Tuned: study replay__cai__ThesisTracking-v0 (benchmarks/studies/replay-thesis-ranges/cai__ThesisTracking-v0.log),
   # trial 15 of 24, tuning seed 100, values to 4 digits.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
   # (the top trial on seed 100 alone: 15); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode replay --algos cai --tasks ThesisTracking-v0
