@@ -246,7 +246,9 @@ def _holds(file: Path, task: str, algo: str, mode: str, params: dict[str, Any]) 
     except ValueError:  # the entry is outside the search space: not the trial's
         return False
     params = {"activation_fn": "tanh", **params}  # a trial from before the space had units kept the default, tanh
-    if set(current) != set(params):
+    # A key the trial lacks (it entered the space later, as improve_toward did) runs with the file's
+    # value, so it cannot tell them apart; a key the file lacks can.
+    if not set(params) <= set(current):
         return False
     for name, value in params.items():
         if isinstance(value, float) and isinstance(current[name], (int, float)):

@@ -330,6 +330,13 @@ def test_validation_always_weighs_the_files_entry_as_the_trial_that_holds_it(tmp
     assert not tune._holds(
         config_file("cai"), "ThesisTracking-v0", "cai", "thesis", {**in_file, "activation_fn": "relu"}
     )
+    # A trial from before improve_toward joined the space runs with the file's value: it holds the entry.
+    assert in_file["improve_toward"] == "sampled"
+    before_option = {name: value for name, value in in_file.items() if name != "improve_toward"}
+    assert tune._holds(config_file("cai"), "ThesisTracking-v0", "cai", "thesis", before_option)
+    assert not tune._holds(
+        config_file("cai"), "ThesisTracking-v0", "cai", "thesis", {**in_file, "improve_toward": "executed"}
+    )
 
 
 def test_targets_count_only_the_shipped_settings_and_judge_each_task():
