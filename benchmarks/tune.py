@@ -252,6 +252,8 @@ def _holds(file: Path, task: str, algo: str, mode: str, params: dict[str, Any]) 
         return False
     for name, value in params.items():
         if isinstance(value, float) and isinstance(current[name], (int, float)):
+            if name == "one_minus_gamma":  # the file holds γ to 4 digits, which leaves 1 - γ far fewer
+                value, current[name] = 1.0 - value, 1.0 - current[name]
             if not math.isclose(value, current[name], rel_tol=1e-3):
                 return False
         elif current[name] != value:
