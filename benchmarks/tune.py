@@ -121,6 +121,9 @@ def summary(folder: Path = STUDIES) -> str:
         storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
         for study in optuna.get_all_study_summaries(storage):
             loaded = optuna.load_study(study_name=study.study_name, storage=storage)
+            name = study.study_name
+            if not name.startswith(f"{path.parent.name}__"):  # a journal kept aside, e.g. replay-thesis-ranges/
+                name += f" ({path.parent.name}/)"
             states = [t.state.name for t in loaded.trials]
             counts = (
                 f"{len(states)} ({states.count('COMPLETE')}, {states.count('PRUNED')}, {states.count('FAIL')} failed)"
@@ -130,9 +133,9 @@ def summary(folder: Path = STUDIES) -> str:
                 params = ", ".join(
                     f"{k}={v:.3g}" if isinstance(v, float) else f"{k}={v}" for k, v in best.params.items()
                 )
-                lines.append(f"| {study.study_name} | {counts} | {best.value:.1f} | {best.number} | {params} |")
+                lines.append(f"| {name} | {counts} | {best.value:.1f} | {best.number} | {params} |")
             except ValueError:
-                lines.append(f"| {study.study_name} | {counts} | - | - | - |")
+                lines.append(f"| {name} | {counts} | - | - | - |")
     return "\n".join(lines)
 
 
