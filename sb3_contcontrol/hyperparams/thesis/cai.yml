@@ -2,10 +2,10 @@
 # rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see docs/benchmarks.md).
 
 ThesisTracking-v0:
-  # Study thesis__cai__ThesisTracking-v0 (benchmarks/studies/thesis/cai__ThesisTracking-v0.log), 72 trials: these settings (not
-  # one of its trials) validated better than its top trials; kept as they are.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
-  # (the top trial on seed 100 alone: 57); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos cai --tasks ThesisTracking-v0
+  # Tuned: study thesis__cai__ThesisTracking-v0 (benchmarks/studies/thesis/cai__ThesisTracking-v0.log),
+  # trial 34 of 72, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106 107 108 109 110 111 112, the best mean
+  # (the top trial on seed 100 alone: 57); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 107 108 109 110 111 112 --mode thesis --algos cai --tasks ThesisTracking-v0
   # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTracking-v0 --trials 72
   policy: MlpPolicy
   online: true
