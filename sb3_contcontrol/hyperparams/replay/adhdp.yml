@@ -1,4 +1,4 @@
-# Replay mode (SB3's replay buffer, Adam, Polyak targets): ADHDP (adhdp; adhdp-delayed.yml is the delayed version). Untuned defaults; rl-zoo3's format.
+# Replay mode (SB3's replay buffer, Adam, Polyak targets): ADHDP (adhdp; adhdp-delayed.yml is the delayed version). The tracking entry is tuned (marked), the others untuned defaults; rl-zoo3's format.
 
 ThesisTracking-v0:
   # Tuned: study replay__adhdp__ThesisTracking-v0 (benchmarks/studies/replay-thesis-ranges/adhdp__ThesisTracking-v0.log),

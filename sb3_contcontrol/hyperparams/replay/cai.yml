@@ -1,23 +1,24 @@
-# Replay mode (SB3's replay buffer, Adam, Polyak targets): Critic Actor Improvement (cai; cai-var.yml is CACLA+Var). Untuned defaults; rl-zoo3's format.
+# Replay mode (SB3's replay buffer, Adam, Polyak targets): Critic Actor Improvement (cai; cai-var.yml is CACLA+Var). The tracking entry is tuned (marked), the others untuned defaults; rl-zoo3's format.
 
 ThesisTracking-v0:
-  # Tuned: study replay__cai__ThesisTracking-v0 (benchmarks/studies/replay-thesis-ranges/cai__ThesisTracking-v0.log),
-  # trial 15 of 24, tuning seed 100, values to 4 digits.
+  # Tuned: study replay__cai__ThesisTracking-v0 (benchmarks/studies/replay/cai__ThesisTracking-v0.log),
+  # trial 15 of 16, tuning seed 100, values to 4 digits.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
   # (the top trial on seed 100 alone: 15); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode replay --algos cai --tasks ThesisTracking-v0
-  # Command: python -m benchmarks.tune --mode replay --algos cai --tasks ThesisTracking-v0 --trials 24
+  # Command: python -m benchmarks.tune --mode replay --algos cai --tasks ThesisTracking-v0 --trials 16
   policy: MlpPolicy
-  learning_rate: 0.001136
+  learning_rate: lin_0.002179
   buffer_size: 100000
-  batch_size: 64
+  batch_size: 128
   learning_starts: 1000
-  tau: 0.005
+  tau: 0.001492
   n_timesteps: 100000
-  gamma: 0.8957
-  exploration_std: 0.3585
-  actor_learning_rate: 6.932e-05
-  reward_scale: 0.1695
-  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh)"
+  gamma: 0.925
+  exploration_std: 0.2491
+  actor_learning_rate: lin_4.64e-05
+  reward_scale: 4.338
+  improve_toward: sampled
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
