@@ -255,9 +255,10 @@ def _holds(file: Path, task: str, algo: str, mode: str, params: dict[str, Any]) 
         return False
     for name, value in params.items():
         if isinstance(value, float) and isinstance(current[name], (int, float)):
+            held = current[name]
             if name == "one_minus_gamma":  # the file holds γ to 4 digits, which leaves 1 - γ far fewer
-                value, current[name] = 1.0 - value, 1.0 - current[name]
-            if not math.isclose(value, current[name], rel_tol=1e-3):
+                value, held = 1.0 - value, 1.0 - held
+            if not math.isclose(value, held, rel_tol=1e-3):
                 return False
         elif current[name] != value:
             return False
@@ -313,16 +314,13 @@ def validate(
             # plain dict, the form their validation runs were recorded under).
             overrides["policy_kwargs"] = policy_kwargs_text(overrides["policy_kwargs"])
         overrides = json.loads(json.dumps(overrides))
-        counted[trial.number] = {learning.planned_key(method, task, seed, steps, mode, overrides) for seed in seeds}
-        for seed in seeds:
-            if learning.planned_key(method, task, seed, steps, mode, overrides) not in done:
-                plan.append((trial.number, overrides, seed))
-    if entry_as_is:
-        plan += [
-            (SHIPPED, None, seed)
-            for seed in seeds
-            if learning.planned_key(method, task, seed, steps, mode, None) not in done
-        ]
+        keys = {seed: learning.planned_key(method, task, seed, steps, mode, overrides) for seed in seeds}
+        counted[trial.number] = set(keys.values())
+        plan += [(trial.number, overrides, seed) for seed, key in keys.items() if key not in done]
+    if entry_as_is:  # an entry since replaced does not count
+        keys = {seed: learning.planned_key(method, task, seed, steps, mode, None) for seed in seeds}
+        counted[SHIPPED] = set(keys.values())
+        plan += [(SHIPPED, None, seed) for seed, key in keys.items() if key not in done]
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         futures = {
             pool.submit(learning.run_one, method, task, seed, steps, 10, overrides, mode): number
@@ -331,9 +329,7 @@ def validate(
         for future in as_completed(futures):
             learning.append(out, {**future.result(), "trial": futures[future]})
     # A trial's older runs under other settings (the file changed a key the trial does not set) or on
-    # other seeds do not count, nor do runs of an entry since replaced.
-    if entry_as_is:
-        counted[SHIPPED] = {learning.planned_key(method, task, seed, steps, mode, None) for seed in seeds}
+    # other seeds do not count.
     records = [record for record in learning.load(out) if record.get("steps") == steps]
     means: dict[int | str, float] = {
         number: float(np.mean([r["final_score"] for r in records if r["trial"] == number and learning.key(r) in keys]))
