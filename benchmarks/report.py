@@ -307,6 +307,15 @@ def across_tasks(
         "lies above 0.5, **reversed** when below, **not settled** when it contains 0.5. For thesis against "
         "replay mode, *holds* means thesis mode ahead at the same number of steps.",
         "",
+    ]
+    if any(claim == "Gaussian exploration better than ε-greedy" for claim, *_ in rows):
+        lines += [
+            "The ε-greedy rows run each method's file with ε decaying from 1 to 0.01 over the run (the thesis's "
+            "schedule) in place of the Gaussian σ; the other values in the file were tuned with Gaussian "
+            "exploration, so this claim compares a tuned Gaussian setting with an untuned ε-greedy one.",
+            "",
+        ]
+    lines += [
         "| claim | comparison | P(X > Y) [interval] | verdict |",
         "|---|---|---|---|",
     ]

@@ -86,6 +86,7 @@ def test_report_gives_the_aggregate_the_claims_and_who_reaches_the_level_first_i
             level = 500.0 if task == "ThesisCartPole-v0" else -1.0
             runs.append(saved("CAI gaussian thesis", task, seed, good, [[10, level, 2.0], [20, good, 4.0]]))
             runs.append(saved("WF gaussian thesis", task, seed, bad, [[10, bad, 3.0], [20, bad, 6.0]]))
+            runs.append(saved("WF epsilon_greedy thesis", task, seed, bad, [[10, bad, 3.0], [20, bad, 6.0]]))
             runs.append(saved("TD3", task, seed, good, [[5, bad, 25.0], [10, level, 50.0]]))
     for run in runs:
         path = tmp_path / "runs" / f"{run['run_id']}.json"
@@ -98,6 +99,9 @@ def test_report_gives_the_aggregate_the_claims_and_who_reaches_the_level_first_i
     # CAI: 0.9 on the cart pole and (−1.5 + 5) / 4 = 0.875 on tracking: IQM of 0.9 x3, 0.875 x3.
     assert "| CAI gaussian thesis | 0.887 [" in text
     assert "| CAI best of the four | CAI gaussian thesis > WF gaussian thesis | 1.000 [1.000, 1.000] | holds |" in text
+    # The exploration claim says that its epsilon-greedy rows run the Gaussian-tuned files.
+    assert "| Gaussian exploration better than ε-greedy | WF gaussian thesis > WF epsilon_greedy thesis |" in text
+    assert "compares a tuned Gaussian setting with an untuned ε-greedy one" in text
     assert "First to the level: in steps, **TD3** (10)" not in text  # CAI ties TD3 at step 10
     assert "in CPU-seconds, **CAI gaussian thesis** (2.0)" in text
     assert "| CAI gaussian thesis | " in text and "| 3/3 | 10 | 2.0 |" in text
