@@ -95,7 +95,7 @@ SUITES: dict[str, Suite] = {
         tuple(THESIS_METHODS),
         ("gaussian",),
         ("thesis",),
-        tuple(BASELINES),
+        ("DDPG", "TD3"),  # not TQC: 46% of the training CPU-seconds of the 90 runs with it (thesis suite only)
         seeds=3,
         steps=10_000,
         evaluations=5,

@@ -5,7 +5,7 @@
     python -m benchmarks.harness --suite full --backend ray --address auto
 
 Suites (``benchmarks.configs.SUITES``): ``quick`` (the seven methods with Gaussian exploration
-in thesis mode and the three baselines, on the thesis's three tasks, 3 seeds, 10,000 steps),
+in thesis mode and DDPG and TD3, on the thesis's three tasks, 3 seeds, 10,000 steps),
 ``thesis`` (both explorations and both modes, 10 seeds, each task's ``n_timesteps``) and
 ``full`` (also Pendulum-v1 and MountainCarContinuous-v0). Hyperparameters come from the YAML
 files in ``benchmarks/hyperparams/`` (rl-zoo3's format) and are checked, by building every
