@@ -1,23 +1,23 @@
 # Replay mode (SB3's replay buffer, Adam, Polyak targets): ADHDP (adhdp; adhdp-delayed.yml is the delayed version). The tracking entry is tuned (marked), the others untuned defaults; rl-zoo3's format.
 
 ThesisTracking-v0:
-  # Tuned: study replay__adhdp__ThesisTracking-v0 (benchmarks/studies/replay-thesis-ranges/adhdp__ThesisTracking-v0.log),
-  # trial 21 of 24, tuning seed 100, values to 4 digits.
+  # Tuned: study replay__adhdp__ThesisTracking-v0 (benchmarks/studies/replay/adhdp__ThesisTracking-v0.log),
+  # trial 13 of 17, tuning seed 100, values to 4 digits.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
-  # (the top trial on seed 100 alone: 22); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode replay --algos adhdp --tasks ThesisTracking-v0
-  # Command: python -m benchmarks.tune --mode replay --algos adhdp --tasks ThesisTracking-v0 --trials 24
+  # (the top trial on seed 100 alone: 13); python -m benchmarks.tune --validate 2 --validation-seeds 101 102 103 --mode replay --algos adhdp --tasks ThesisTracking-v0
+  # Command: python -m benchmarks.tune --mode replay --algos adhdp --tasks ThesisTracking-v0 --trials 16
   policy: MlpPolicy
-  learning_rate: 0.005376
+  learning_rate: lin_0.002165
   buffer_size: 100000
-  batch_size: 64
+  batch_size: 256
   learning_starts: 1000
-  tau: 0.005
+  tau: 0.01656
   n_timesteps: 100000
-  gamma: 0.8777
-  exploration_std: 0.2322
-  actor_learning_rate: 7.402e-05
-  reward_scale: 253.3
-  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"
+  gamma: 0.8733
+  exploration_std: 0.0654
+  actor_learning_rate: lin_2.964e-05
+  reward_scale: 0.3074
+  policy_kwargs: "dict(net_arch=[256, 256], activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
