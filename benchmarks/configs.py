@@ -95,7 +95,7 @@ SUITES: dict[str, Suite] = {
         tuple(THESIS_METHODS),
         ("gaussian",),
         ("thesis",),
-        ("DDPG", "TD3"),  # not TQC: 46% of the training CPU-seconds of the 90 runs with it (thesis suite only)
+        ("DDPG", "TD3"),  # not TQC: 46% of the 90 runs' training CPU-seconds with it; thesis and full keep it
         seeds=3,
         steps=10_000,
         evaluations=5,

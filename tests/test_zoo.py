@@ -103,7 +103,7 @@ def test_mode_replay_and_params_select_what_is_trained(in_tmp):
         "-params", "learning_starts:100", "actor_update_probability:'delayed'",
         "actor_learning_rate:'lin_0.0005'")  # fmt: skip
     model = ADHDP.load(in_tmp / "logs" / "adhdp" / "ThesisTracking-v0_1" / "ThesisTracking-v0.zip")
-    assert not model.online and model.learning_starts == 100 and model.batch_size == 64  # replay/adhdp.yml
+    assert not model.online and model.learning_starts == 100 and model.tau == 0.01656  # replay/adhdp.yml
     assert isinstance(model.actor_update_probability, DelayedActorUpdates)
 
 
