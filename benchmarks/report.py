@@ -244,6 +244,9 @@ def _interval_text(estimate: tuple[float, float, float]) -> str:
     return f"{estimate[0]:.3f} [{estimate[1]:.3f}, {estimate[2]:.3f}]"
 
 
+EXPLORATION_CLAIM = "Gaussian exploration better than ε-greedy"
+
+
 def claim_rows(matrices: dict[str, np.ndarray]) -> list[tuple[str, str, tuple[float, float, float], str]]:
     """The thesis's claims as probabilities of improvement: (claim, comparison, P(X > Y), verdict) for
     each pair of labels the grid has."""
@@ -251,7 +254,7 @@ def claim_rows(matrices: dict[str, np.ndarray]) -> list[tuple[str, str, tuple[fl
     for rival in RIVALS:
         comparisons.append(("CAI best of the four", "CAI gaussian thesis", f"{rival} gaussian thesis"))
     methods = sorted({label.split()[0] for label in matrices if len(label.split()) == 3})
-    exploration, modes = "Gaussian exploration better than ε-greedy", "thesis mode against replay mode"
+    exploration, modes = EXPLORATION_CLAIM, "thesis mode against replay mode"
     for method in methods:
         comparisons.append((exploration, f"{method} gaussian thesis", f"{method} epsilon_greedy thesis"))
     for delayed, plain in DELAYED:
@@ -308,7 +311,7 @@ def across_tasks(
         "replay mode, *holds* means thesis mode ahead at the same number of steps.",
         "",
     ]
-    if any(claim == "Gaussian exploration better than ε-greedy" for claim, *_ in rows):
+    if any(claim == EXPLORATION_CLAIM for claim, *_ in rows):
         lines += [
             "The ε-greedy rows run each method's file with ε decaying from 1 to 0.01 over the run (the thesis's "
             "schedule) in place of the Gaussian σ; the other values in the file were tuned with Gaussian "
