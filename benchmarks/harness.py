@@ -95,9 +95,10 @@ def execute_run(spec: RunSpec, results: str, session: str) -> dict[str, Any]:
     import torch as th
     from stable_baselines3.common.callbacks import CallbackList
 
-    from benchmarks.scoring import PeriodicEvaluation
+    from benchmarks.scoring import PeriodicEvaluation, speed_probe
 
     th.set_num_threads(1)
+    probe_before = speed_probe()
     record: dict[str, Any] = {
         "run_id": spec.run_id,
         "fingerprint": spec.fingerprint(),
@@ -141,6 +142,7 @@ def execute_run(spec: RunSpec, results: str, session: str) -> dict[str, Any]:
         seconds=seconds,
         train_seconds=train_seconds,
         steps_per_second=(model.num_timesteps / train_seconds) if model is not None else None,
+        probe_cpu_seconds=[probe_before, speed_probe()],
     )
     return record
 

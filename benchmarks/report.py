@@ -75,6 +75,38 @@ def cpu_seconds_to_level(curve: list[list[float]], level: float) -> float | None
     return None
 
 
+def run_probe(run: dict[str, Any]) -> float | None:
+    """The run's machine speed: the mean of its ``speed_probe`` timings (None: made before the probe)."""
+    probes = run.get("probe_cpu_seconds")
+    return float(np.mean(probes)) if probes else None
+
+
+def machine_speed(runs: list[dict[str, Any]], spread: float = 1.5) -> str:
+    """A paragraph on the machine's speed across the runs: CPU-seconds compare only at one speed."""
+    probes = [probe for probe in map(run_probe, runs) if probe is not None]
+    missing = len(runs) - len(probes)
+    if not probes:
+        return (
+            "Machine speed: no run recorded `speed_probe` (all were made before it), so CPU-seconds from "
+            "different sittings may differ with the machine's speed as well as with the method's work."
+        )
+    low, high = min(probes), max(probes)
+    text = (
+        f"Machine speed (`benchmarks.scoring.speed_probe`: the CPU-seconds of one fixed piece of work, "
+        f"before and after each run): median {np.median(probes):.3f} s, from {low:.3f} to {high:.3f} over "
+        f"{len(probes)} runs"
+    )
+    if missing:
+        text += f"; {missing} runs were made before the probe"
+    text += "."
+    if high > spread * low:
+        text += (
+            f" The slowest run's machine was {high / low:.1f} times slower than the fastest's: CPU-seconds "
+            "and steps/s compare two methods only where their probes (the throughput table) agree."
+        )
+    return text
+
+
 def summarize_method(runs: list[dict[str, Any]], level: float) -> dict[str, Any]:
     """The numbers of one method on one task, over its seeds."""
     good = [run for run in runs if not run["failed"]]
@@ -84,11 +116,13 @@ def summarize_method(runs: list[dict[str, Any]], level: float) -> dict[str, Any]
     cpu_reached = [cpu_seconds_to_level(run["curve"], level) for run in good]
     cpu_reached = [seconds for seconds in cpu_reached if seconds is not None]
     speeds = [run["steps_per_second"] for run in runs if run.get("steps_per_second")]
+    probes = [probe for probe in map(run_probe, runs) if probe is not None]
     summary: dict[str, Any] = {
         "seeds": len(runs),
         "failed": len(runs) - len(good),
         "solved": sum(bool(run["solved"]) for run in runs),
         "steps_per_second": float(np.median(speeds)) if speeds else None,
+        "probe": float(np.median(probes)) if probes else None,
         "reached": sum(step is not None for step in reached),
         "steps_to_level": float(np.median([s for s in reached if s is not None])) if any(reached) else None,
         "cpu_to_level": float(np.median(cpu_reached)) if cpu_reached else None,
@@ -159,11 +193,14 @@ def task_section(task: str, runs: list[dict[str, Any]], references: dict[str, fl
 
     lines += ["", "### Throughput", ""]
     base = next((s["steps_per_second"] for label, s in summaries.items() if label == "DDPG"), None)
-    lines += ["| method | training steps/s (median) | ratio to DDPG |", "|---|---|---|"]
+    lines += [
+        "| method | training steps/s (median) | ratio to DDPG | speed probe, CPU-seconds (median) |",
+        "|---|---|---|---|",
+    ]
     for label in sorted(summaries, key=lambda label: -(summaries[label]["steps_per_second"] or 0)):
         speed = summaries[label]["steps_per_second"]
         ratio = f"{speed / base:.2f}" if speed and base else "–"
-        lines.append(f"| {label} | {_number(speed, 0)} | {ratio} |")
+        lines.append(f"| {label} | {_number(speed, 0)} | {ratio} | {_number(summaries[label]['probe'])} |")
     if figure:
         lines += ["", f"![Learning curves on {task}]({figure})"]
     lines += ["", "### What it shows", "", verdict(summaries, ranked, spec.unit), ""]
@@ -343,6 +380,8 @@ def build_report(results: Path, figures: bool = True) -> str:
         f"{len(runs)} runs ({failed} diverged) on {len(by_task)} tasks, from {len(sessions)} harness session(s); "
         "made by `python -m benchmarks.report` from the saved runs. Scores are the greedy policy's on separate "
         "evaluation episodes (seeds 10000 and up).",
+        "",
+        machine_speed(runs),
         "",
     ]
     lines += across_tasks(runs, references, results if figures else None)

@@ -70,6 +70,40 @@ def score_unit(env_id: str) -> str:
     return "steps balanced (of 1000)" if env_id in CART_POLE_TASKS else "mean reward per step"
 
 
+def speed_probe(iterations: int = 200, repeats: int = 3) -> float:
+    """The machine's speed, as the CPU-seconds one fixed piece of work takes in this process.
+
+    The work is what these runs do most: ``iterations`` updates of a small network on one sample
+    (forward, backward, an SGD step), the median of ``repeats`` timings. A run records it before and
+    after training (``probe_cpu_seconds``), so CPU-seconds measured on different days can be told
+    apart: the same run's training CPU-seconds scale with it when the machine is slower.
+
+    :param iterations: updates per timing
+    :param repeats: timings (the median is returned)
+    """
+    import torch as th
+
+    if iterations < 1 or repeats < 1:
+        raise ValueError(f"iterations and repeats must be >= 1, got {iterations} and {repeats}")
+    generator = th.Generator().manual_seed(0)
+    net = th.nn.Sequential(th.nn.Linear(4, 64), th.nn.Tanh(), th.nn.Linear(64, 1))
+    with th.no_grad():
+        for parameter in net.parameters():
+            parameter.copy_(th.randn(parameter.shape, generator=generator) * 0.1)
+    optimizer = th.optim.SGD(net.parameters(), lr=1e-3)
+    sample = th.ones(1, 4)
+    timings = []
+    for _ in range(repeats):
+        start = time.process_time()
+        for _ in range(iterations):
+            loss = net(sample).square().sum()
+            optimizer.zero_grad()
+            loss.backward()
+            optimizer.step()
+        timings.append(time.process_time() - start)
+    return float(np.median(timings))
+
+
 class PeriodicEvaluation(BaseCallback):
     """Scores the greedy policy every ``eval_every`` steps (and at the end) with :func:`evaluate`.
 
@@ -77,7 +111,8 @@ class PeriodicEvaluation(BaseCallback):
     as ``eval/score``; ``self.seconds`` is the time spent evaluating (to leave out of throughput).
     ``self.cpu_seconds`` holds, for each evaluation, the CPU time the process had spent training
     until then (``time.process_time`` since training started, the evaluations' own left out): the
-    compute axis of the learning curves, which counts the work done whatever else shares the machine.
+    compute axis of the learning curves, which counts the work done whatever else shares the machine
+    (but not how fast the machine's cores run that day: :func:`speed_probe` measures that).
 
     :param env_id: the task to evaluate on (a fresh env, separate seeds from training)
     :param eval_every: steps between evaluations

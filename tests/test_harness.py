@@ -28,6 +28,7 @@ def test_tiny_grid_end_to_end(tmp_path):
     assert record["steps_per_second"] > 0 and record["train_seconds"] <= record["seconds"]
     assert [len(point) for point in record["curve"]] == [3] * 5  # steps, score, training CPU-seconds
     assert record["curve"][-1][2] == record["train_cpu_seconds"] > 0
+    assert len(record["probe_cpu_seconds"]) == 2 and min(record["probe_cpu_seconds"]) > 0  # before, after
     assert (tmp_path / "tensorboard" / "ThesisTracking-v0" / "CAI__gaussian__thesis__seed0_1").is_dir()
     references = json.loads((tmp_path / "references.json").read_text())
     assert set(references["ThesisTracking-v0"]) == {"random", "greedy pursuit"}
@@ -37,6 +38,7 @@ def test_tiny_grid_end_to_end(tmp_path):
     for heading in ("### Final results", "### Speed of learning", "### Throughput", "### What it shows"):
         assert heading in text
     assert "| DDPG |" in text and "| 1.00 |" in text  # DDPG's ratio to itself
+    assert "Machine speed (`benchmarks.scoring.speed_probe`" in text and "over 4 runs." in text
     assert (tmp_path / "figures" / "ThesisTracking-v0.png").stat().st_size > 1000
 
 
@@ -96,6 +98,34 @@ def test_report_numbers_from_fixed_runs(tmp_path):
     assert "| CAI gaussian thesis | 300 | 3.00 |" in text
     assert "random 31.600" in text
     assert "The thesis's headline holds here" in text
+
+
+def test_the_report_says_when_runs_were_made_at_different_machine_speeds(tmp_path):
+    curve = [[0, 0.0, 0.0], [20, 100.0, 1.0]]
+    runs = [
+        dict(saved_run("CAI gaussian thesis", 0, 100.0, curve), probe_cpu_seconds=[0.1, 0.1]),
+        dict(saved_run("CAI gaussian thesis", 1, 100.0, curve), probe_cpu_seconds=[0.2, 0.4]),
+        dict(saved_run("DDPG", 0, 100.0, curve), probe_cpu_seconds=[0.1, 0.12]),
+        saved_run("DDPG", 1, 100.0, curve),  # made before the probe
+    ]
+    text = report.machine_speed(runs)
+    # Run means 0.1, 0.3, 0.11: median 0.11, the slowest 3.0 times the fastest; one run without.
+    assert "median 0.110 s, from 0.100 to 0.300 over 3 runs; 1 runs were made before the probe." in text
+    assert "3.0 times slower than the fastest's" in text
+    assert "times slower" not in report.machine_speed(runs[2:] + runs[:1])  # 0.1 and 0.11 agree
+    assert "no run recorded" in report.machine_speed(runs[3:])
+
+    write_runs(tmp_path, runs)
+    table = report.build_report(tmp_path, figures=False)
+    assert "| CAI gaussian thesis | 100 | 1.00 | 0.200 |" in table  # the median of 0.1 and 0.3
+    assert "| DDPG | 100 | 1.00 | 0.110 |" in table  # one run with the probe
+
+
+def test_speed_probe_refuses_no_work():
+    from benchmarks.scoring import speed_probe
+
+    with pytest.raises(ValueError, match="iterations and repeats must be >= 1"):
+        speed_probe(iterations=0)
 
 
 def test_interrupted_grid_resumes_without_redoing_finished_runs(tmp_path, monkeypatch):
