@@ -180,6 +180,42 @@ def write_references(results: Path, tasks: Iterable[str], episodes: int = 10) ->
     write_json(path, references)
 
 
+def check_machine_speed(results: Path, max_slowdown: float | None) -> None:
+    """Refuse to add runs on a machine much slower than the one the saved runs had.
+
+    A run's CPU-seconds grow when the cores run slower, so runs made at different speeds would not
+    compare on the compute axis. ``speed_probe`` is measured now (the faster of two readings) and
+    set against the median of the saved runs' probes; nothing is checked when no saved run has one.
+
+    :param results: the results folder
+    :param max_slowdown: the largest ratio accepted; 0 or None: no check
+    """
+    from benchmarks.scoring import speed_probe
+
+    if max_slowdown is None or max_slowdown == 0:
+        return
+    if not max_slowdown >= 1:
+        raise ConfigError(f"max_slowdown={max_slowdown!r}: expected a ratio >= 1, or 0 for no check")
+    saved = []
+    for path in sorted((results / "runs").rglob("*.json")):
+        try:
+            probes = json.loads(path.read_text()).get("probe_cpu_seconds")
+        except (json.JSONDecodeError, OSError):
+            continue
+        if probes:
+            saved.append(float(np.mean(probes)))
+    if not saved:
+        return
+    reference, now = float(np.median(saved)), min(speed_probe(), speed_probe())
+    if now > max_slowdown * reference:
+        raise ConfigError(
+            f"the machine runs {now / reference:.1f} times slower than when the {len(saved)} saved runs in "
+            f"{results} were made (speed_probe {now:.3f} s against their median {reference:.3f} s), over "
+            f"max_slowdown={max_slowdown:g}: new runs' CPU-seconds would not compare with theirs. Wait for "
+            "the machine, or pass --max-slowdown 0 to run anyway."
+        )
+
+
 def _local(todo: list[RunSpec], results: Path, session: str, jobs: int, done: Callable[[dict], None]) -> None:
     if jobs == 1:
         for spec in todo:
@@ -231,14 +267,18 @@ def run_grid(
     backend: str = "local",
     address: str | None = None,
     progress: bool = True,
+    max_slowdown: float | None = None,
 ) -> list[RunSpec]:
-    """Run what is not yet written; returns the runs that were done now."""
+    """Run what is not yet written; returns the runs that were done now. ``max_slowdown``: see
+    :func:`check_machine_speed` (the command line checks at 1.5 by default)."""
     from tqdm import tqdm
 
     if backend not in ("local", "ray"):
         raise ConfigError(f"backend={backend!r}: expected 'local' or 'ray'")
     jobs = jobs or os.cpu_count() or 1
     todo = [spec for spec in specs if not finished(results, spec)]
+    if todo:
+        check_machine_speed(results, max_slowdown)
     validate(todo)
     write_references(results, sorted({spec.task for spec in specs}))
     session = f"{time.strftime('%Y%m%dT%H%M%S')}-{uuid.uuid4().hex[:6]}"
@@ -260,6 +300,13 @@ def run_grid(
     return todo
 
 
+def _slowdown(text: str) -> float:
+    value = float(text)
+    if value != 0 and not value >= 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a ratio >= 1, or 0 for no check")
+    return value
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--suite", default="quick", help="quick, thesis or full")
@@ -272,6 +319,12 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--backend", default="local", choices=["local", "ray"])
     parser.add_argument("--address", default=None, help="Ray cluster address (default: start a local Ray)")
     parser.add_argument("--no-report", action="store_true", help="do not write the report at the end")
+    parser.add_argument(
+        "--max-slowdown",
+        type=_slowdown,
+        default=1.5,
+        help="refuse to start when speed_probe reads over this many times the saved runs' median (0: no check)",
+    )
     args = parser.parse_args(argv)
 
     from benchmarks.report import write_report
@@ -280,7 +333,7 @@ def main(argv: list[str] | None = None) -> None:
         specs = build_grid(args.suite, args.seeds, args.methods, args.tasks, args.steps)
         results = args.results or Path("results") / args.suite
         start = time.perf_counter()
-        ran = run_grid(specs, results, args.jobs, args.backend, args.address)
+        ran = run_grid(specs, results, args.jobs, args.backend, args.address, max_slowdown=args.max_slowdown)
     except ConfigError as error:
         parser.exit(2, f"error: {error}\n")
     elapsed = time.perf_counter() - start

@@ -121,6 +121,27 @@ def test_the_report_says_when_runs_were_made_at_different_machine_speeds(tmp_pat
     assert "| DDPG | 100 | 1.00 | 0.110 |" in table  # one run with the probe
 
 
+def test_the_harness_refuses_a_machine_much_slower_than_the_saved_runs(tmp_path):
+    assert harness.check_machine_speed(tmp_path, 1.5) is None  # no saved runs: nothing to compare
+    write_runs(tmp_path, [saved_run("DDPG", 0, 1.0, [[0, 0.0]])])
+    assert harness.check_machine_speed(tmp_path, 1.5) is None  # saved runs without a probe
+    write_runs(tmp_path, [dict(saved_run("DDPG", 1, 1.0, [[0, 0.0]]), probe_cpu_seconds=[1e-6, 1e-6])])
+    with pytest.raises(ConfigError, match="times slower than when the 1 saved runs.*--max-slowdown 0"):
+        harness.check_machine_speed(tmp_path, 1.5)  # no machine makes 200 updates in a microsecond
+    harness.check_machine_speed(tmp_path, 0)  # the check turned off
+    write_runs(tmp_path, [dict(saved_run("DDPG", 1, 1.0, [[0, 0.0]]), probe_cpu_seconds=[100.0, 100.0])])
+    harness.check_machine_speed(tmp_path, 1.5)  # a slower machine then: fine
+    with pytest.raises(ConfigError, match="max_slowdown=0.5: expected a ratio >= 1, or 0"):
+        harness.check_machine_speed(tmp_path, 0.5)
+
+
+def test_the_command_line_refuses_a_slowdown_below_one(capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        harness.main(["--suite", "quick", "--max-slowdown", "0.3"])
+    assert exit_info.value.code == 2
+    assert "--max-slowdown: '0.3': expected a ratio >= 1, or 0 for no check" in capsys.readouterr().err
+
+
 def test_speed_probe_refuses_no_work():
     from benchmarks.scoring import speed_probe
 
