@@ -8,7 +8,8 @@ STAMP := $(VENV)/.installed
 .PHONY: demo smoke test lint mutation clean
 
 # --no-compile: pip leaves bytecode to the first import of each module, which compiles only what
-# is used; the set-up took 107-113 s with it and 193-210 s without (two pairs, back to back, alone).
+# is used; the set-up took 107-113 s with it and 193-210 s without (benchmarks/setup_time.sh,
+# benchmarks/results/setup-time.txt).
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --no-compile -c constraints.txt torch==2.13.0
