@@ -28,6 +28,7 @@ method won and whether the thesis's headline (CAI best) held.
 """
 
 import argparse
+import inspect
 import json
 from collections import defaultdict
 from pathlib import Path
@@ -284,6 +285,31 @@ def _interval_text(estimate: tuple[float, float, float]) -> str:
 EXPLORATION_CLAIM = "Gaussian exploration better than ε-greedy"
 
 
+def epsilon_schedule(runs: list[dict[str, Any]]) -> str:
+    """How ε moved in the ε-greedy runs, read from their hyperparameters (the constructor's defaults
+    where a file leaves a value out)."""
+    from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
+
+    defaults = inspect.signature(ThesisOffPolicyAlgorithm.__init__).parameters
+    names = ("exploration_initial_eps", "exploration_final_eps", "exploration_fraction")
+    schedules = sorted(
+        {
+            tuple(float((run.get("hyperparams") or {}).get(name, defaults[name].default)) for name in names)
+            for run in runs
+            if "epsilon_greedy" in run["label"]
+        }
+    )
+
+    def text(initial: float, final: float, fraction: float) -> str:
+        span = "the run" if fraction == 1 else f"the first {fraction:.0%} of the run"
+        thesis = " (the thesis's schedule)" if (initial, final, fraction) == (1.0, 0.01, 1.0) else ""
+        return f"from {initial:g} to {final:g} over {span}{thesis}"
+
+    if len(schedules) == 1:
+        return "ε decaying " + text(*schedules[0])
+    return "ε decaying as their files set it (" + "; ".join(text(*schedule) for schedule in schedules) + ")"
+
+
 def claim_rows(matrices: dict[str, np.ndarray]) -> list[tuple[str, str, tuple[float, float, float], str]]:
     """The thesis's claims as probabilities of improvement: (claim, comparison, P(X > Y), verdict) for
     each pair of labels the grid has."""
@@ -350,9 +376,9 @@ def across_tasks(
     ]
     if any(claim == EXPLORATION_CLAIM for claim, *_ in rows):
         lines += [
-            "The ε-greedy rows run each method's file with ε decaying from 1 to 0.01 over the run (the thesis's "
-            "schedule) in place of the Gaussian σ; the other values in the file were tuned with Gaussian "
-            "exploration, so this claim compares a tuned Gaussian setting with an untuned ε-greedy one.",
+            f"The ε-greedy rows run each method's file with {epsilon_schedule(runs)} in place of the Gaussian σ; "
+            "the other values in the file were tuned with Gaussian exploration, so this claim compares a tuned "
+            "Gaussian setting with an untuned ε-greedy one.",
             "",
         ]
     lines += [

@@ -102,8 +102,26 @@ def test_report_gives_the_aggregate_the_claims_and_who_reaches_the_level_first_i
     # The exploration claim says that its epsilon-greedy rows run the Gaussian-tuned files.
     assert "| Gaussian exploration better than ε-greedy | WF gaussian thesis > WF epsilon_greedy thesis |" in text
     assert "compares a tuned Gaussian setting with an untuned ε-greedy one" in text
+    assert "with ε decaying from 1 to 0.01 over the run (the thesis's schedule) in place of" in text
     assert "First to the level: in steps, **TD3** (10)" not in text  # CAI ties TD3 at step 10
     assert "in CPU-seconds, **CAI gaussian thesis** (2.0)" in text
     assert "| CAI gaussian thesis | " in text and "| 3/3 | 10 | 2.0 |" in text
     for figure in ("aggregate.png", "profiles.png", "ThesisTracking-v0.png"):
         assert (tmp_path / "figures" / figure).stat().st_size > 1000
+
+
+def test_the_epsilon_schedule_is_read_from_the_runs_hyperparameters():
+    curve = [[20, 0.0, 1.0]]
+    plain = saved("WF epsilon_greedy thesis", "ThesisTracking-v0", 0, 0.0, curve)  # no hyperparams: defaults
+    gaussian = dict(
+        saved("WF gaussian thesis", "ThesisTracking-v0", 0, 0.0, curve), hyperparams={"exploration_fraction": 0.1}
+    )
+    assert (
+        report.epsilon_schedule([plain, gaussian]) == "ε decaying from 1 to 0.01 over the run (the thesis's schedule)"
+    )
+    changed = dict(plain, hyperparams={"exploration_final_eps": 0.05, "exploration_fraction": 0.5})
+    assert report.epsilon_schedule([changed]) == "ε decaying from 1 to 0.05 over the first 50% of the run"
+    both = report.epsilon_schedule([plain, changed])
+    assert (
+        both.startswith("ε decaying as their files set it (from 1 to 0.01 over the run") and "; from 1 to 0.05" in both
+    )
