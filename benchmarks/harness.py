@@ -301,7 +301,10 @@ def run_grid(
 
 
 def _slowdown(text: str) -> float:
-    value = float(text)
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
     if value != 0 and not value >= 1:
         raise argparse.ArgumentTypeError(f"{text!r}: expected a ratio >= 1, or 0 for no check")
     return value
