@@ -190,6 +190,7 @@ def check_machine_speed(results: Path, max_slowdown: float | None) -> None:
     :param results: the results folder
     :param max_slowdown: the largest ratio accepted; 0 or None: no check
     """
+    from benchmarks.report import run_probe
     from benchmarks.scoring import speed_probe
 
     if max_slowdown is None or max_slowdown == 0:
@@ -199,11 +200,11 @@ def check_machine_speed(results: Path, max_slowdown: float | None) -> None:
     saved = []
     for path in sorted((results / "runs").rglob("*.json")):
         try:
-            probes = json.loads(path.read_text()).get("probe_cpu_seconds")
+            probe = run_probe(json.loads(path.read_text()))
         except (json.JSONDecodeError, OSError):
             continue
-        if probes:
-            saved.append(float(np.mean(probes)))
+        if probe is not None:
+            saved.append(probe)
     if not saved:
         return
     reference, now = float(np.median(saved)), min(speed_probe(), speed_probe())
