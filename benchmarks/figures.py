@@ -4,7 +4,8 @@
   Fitting; ADHDP and its delayed version; Interpolating Actors and its delayed version; CAI and
   CACLA+Var), each with its variants and the baselines, the median over seeds with its 95%
   interval; the top row against training steps, the bottom row against training CPU-seconds
-  (log scale: the methods' costs per step differ by more than ten times).
+  (log scale: the methods' costs per step differ by more than ten times): on the compute axis
+  (``benchmarks.compute``) where it was measured, else the runs' own.
 - ``aggregate``: IQM, median and mean of the normalised final scores with their intervals.
 - ``profiles``: performance profiles, the fraction of runs above each normalised score.
 
@@ -80,8 +81,13 @@ def curve_arrays(group: list[dict[str, Any]]) -> tuple[np.ndarray, np.ndarray, n
     return steps, scores, cpu
 
 
-def learning_curves(task: str, runs: list[dict[str, Any]], out: Path) -> None:
-    """Small multiples of one task's learning curves (see the module's docstring)."""
+def learning_curves(task: str, runs: list[dict[str, Any]], out: Path, compute: dict[str, float] | None = None) -> None:
+    """Small multiples of one task's learning curves (see the module's docstring).
+
+    :param compute: each label's CPU-seconds per step on the compute axis (``benchmarks.compute``):
+        the lower row then puts an evaluation at step s at s times it, and leaves off the labels
+        without one; None: the runs' own CPU-seconds
+    """
     plt = _pyplot()
     by_label: dict[str, list[dict]] = defaultdict(list)
     for run in runs:
@@ -93,7 +99,14 @@ def learning_curves(task: str, runs: list[dict[str, Any]], out: Path) -> None:
     ]
     panels = [(title, labels) for title, labels in panels if labels] or [("baselines", [])]
     arrays = {label: curve_arrays(group) for label, group in by_label.items()}
-    with_cpu = all(cpu is not None for _, _, cpu in arrays.values())
+    if compute:
+        arrays = {
+            label: (steps, scores, steps * compute[label] if label in compute else None)
+            for label, (steps, scores, _) in arrays.items()
+        }
+        with_cpu = any(cpu is not None for _, _, cpu in arrays.values())
+    else:
+        with_cpu = all(cpu is not None for _, _, cpu in arrays.values())
     rows = 2 if with_cpu else 1  # runs saved before the CPU column have the steps row only
     fig, axes = plt.subplots(rows, len(panels), figsize=(3.6 * len(panels), 3.3 * rows), dpi=110, squeeze=False)
     for column, (title, labels) in enumerate(panels):
@@ -102,12 +115,16 @@ def learning_curves(task: str, runs: list[dict[str, Any]], out: Path) -> None:
             median, low, high = statistics.curve_band(scores)
             style = {"color": color(label), "linestyle": linestyle(label), "linewidth": 1.3}
             for row, x in ((0, steps), (1, cpu))[:rows]:
+                if x is None:  # not on the compute axis
+                    continue
                 axes[row, column].plot(x, median, label=label, **style)
                 axes[row, column].fill_between(x, low, high, color=color(label), alpha=0.12, linewidth=0)
         axes[0, column].set_title(title, fontsize=9)
         axes[0, column].set_xlabel("training steps", fontsize=8)
         if with_cpu:
-            axes[1, column].set_xlabel("training CPU-seconds", fontsize=8)
+            axes[1, column].set_xlabel(
+                "training CPU-seconds (compute axis)" if compute else "training CPU-seconds", fontsize=8
+            )
             axes[1, column].set_xscale("log")
         axes[0, column].legend(fontsize=5.5, loc="best")
         for row in range(rows):

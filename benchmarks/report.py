@@ -36,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from benchmarks import compute as compute_axis
 from benchmarks import figures as draw
 from benchmarks import statistics
 from benchmarks.atomic import write_text
@@ -108,8 +109,22 @@ def machine_speed(runs: list[dict[str, Any]], spread: float = 1.5) -> str:
     return text
 
 
-def summarize_method(runs: list[dict[str, Any]], level: float) -> dict[str, Any]:
-    """The numbers of one method on one task, over its seeds."""
+def measured_over_model(run: dict[str, Any], seconds_per_step: float | None) -> float | None:
+    """A run's measured training CPU-seconds divided by the compute axis's (its steps times the
+    configuration's CPU-seconds per step, ``benchmarks.compute``): None without either."""
+    if not seconds_per_step or not run.get("train_cpu_seconds") or run["failed"]:
+        return None
+    return float(run["train_cpu_seconds"]) / (run["steps"] * seconds_per_step)
+
+
+def summarize_method(runs: list[dict[str, Any]], level: float, seconds_per_step: float | None = None) -> dict[str, Any]:
+    """The numbers of one method on one task, over its seeds.
+
+    :param runs: the method's runs on the task
+    :param level: the task's level for the speed-of-learning figures
+    :param seconds_per_step: the configuration's CPU-seconds per step on the compute axis
+        (``benchmarks.compute``), or None when it was not measured
+    """
     good = [run for run in runs if not run["failed"]]
     scores = np.array([run["final_score"] for run in good], dtype=float)
     areas = np.array([curve_area(run["curve"]) for run in good if run["curve"]], dtype=float)
@@ -118,6 +133,8 @@ def summarize_method(runs: list[dict[str, Any]], level: float) -> dict[str, Any]
     cpu_reached = [seconds for seconds in cpu_reached if seconds is not None]
     speeds = [run["steps_per_second"] for run in runs if run.get("steps_per_second")]
     probes = [probe for probe in map(run_probe, runs) if probe is not None]
+    ratios = [ratio for ratio in (measured_over_model(run, seconds_per_step) for run in runs) if ratio is not None]
+    to_level = [step for step in reached if step is not None]
     summary: dict[str, Any] = {
         "seeds": len(runs),
         "failed": len(runs) - len(good),
@@ -125,8 +142,11 @@ def summarize_method(runs: list[dict[str, Any]], level: float) -> dict[str, Any]
         "steps_per_second": float(np.median(speeds)) if speeds else None,
         "probe": float(np.median(probes)) if probes else None,
         "reached": sum(step is not None for step in reached),
-        "steps_to_level": float(np.median([s for s in reached if s is not None])) if any(reached) else None,
+        "steps_to_level": float(np.median(to_level)) if to_level else None,
         "cpu_to_level": float(np.median(cpu_reached)) if cpu_reached else None,
+        "seconds_per_step": seconds_per_step,
+        "axis_to_level": float(np.median(to_level)) * seconds_per_step if to_level and seconds_per_step else None,
+        "measured_over_model": float(np.median(ratios)) if ratios else None,
     }
     if len(good):
         estimates = statistics.task_estimates(scores)
@@ -145,12 +165,24 @@ def _number(value: float | None, digits: int = 3) -> str:
     return "–" if value is None else f"{value:.{digits}f}"
 
 
-def task_section(task: str, runs: list[dict[str, Any]], references: dict[str, float], figure: str | None) -> str:
+def task_section(
+    task: str,
+    runs: list[dict[str, Any]],
+    references: dict[str, float],
+    figure: str | None,
+    compute: dict[str, float] | None = None,
+) -> str:
+    """One task's part of the report; ``compute``: its configurations' CPU-seconds per step
+    (``benchmarks.compute``), the compute axis, or None to use the runs' own CPU-seconds."""
     spec = TASKS[task]
+    compute = compute or {}
     by_method: dict[str, list[dict]] = defaultdict(list)
     for run in runs:
         by_method[run["label"]].append(run)
-    summaries = {label: summarize_method(group, spec.level) for label, group in sorted(by_method.items())}
+    summaries = {
+        label: summarize_method(group, spec.level, compute.get(label)) for label, group in sorted(by_method.items())
+    }
+    on_axis = bool(compute)
     ranked = sorted(summaries, key=lambda label: -summaries[label].get("mean", -np.inf))
     steps = sorted({run["steps"] for run in runs})
     lines = [f"## {task}", "", f"Score: {spec.unit}; budget {', '.join(map(str, steps))} steps per run.", ""]
@@ -174,44 +206,79 @@ def task_section(task: str, runs: list[dict[str, Any]], references: dict[str, fl
         lines.append(row + solved + f" {s['failed']} |")
 
     lines += ["", "### Speed of learning", ""]
-    lines.append(
+    text = (
         f"Area: the learning curve's mean height over the run. Steps and CPU-seconds to the level: the first "
         f"evaluation at which the score reached {spec.level:g} (median over the seeds that reached it); "
-        "CPU-seconds are the training process's, evaluations left out."
+        "CPU-seconds are the training process's, evaluations left out"
     )
-    lines += [
-        "",
-        "| method | area (mean ± std) | seeds reaching the level | steps to the level | CPU-seconds to the level |",
-        "|---|---|---|---|---|",
-    ]
+    if on_axis:
+        text += (
+            ": on the compute axis, those steps times the configuration's CPU-seconds per step, all measured in "
+            "one sitting (`benchmarks.compute`), and as the runs measured them, over sittings at different "
+            "machine speeds"
+        )
+    lines.append(text + ".")
+    header = "| method | area (mean ± std) | seeds reaching the level | steps to the level | CPU-seconds to the level |"
+    header += " measured CPU-seconds to the level |" if on_axis else ""
+    lines += ["", header, "|" + "---|" * (header.count("|") - 1)]
     for label in sorted(summaries, key=lambda label: -summaries[label].get("area", -np.inf)):
         s = summaries[label]
         area = f"{s['area']:.3f} ± {s['area_std']:.3f}" if "area" in s else "–"
         to_level = "–" if s["steps_to_level"] is None else f"{s['steps_to_level']:.0f}"
-        cpu = _number(s["cpu_to_level"], 1)
-        lines.append(f"| {label} | {area} | {s['reached']}/{s['seeds'] - s['failed']} | {to_level} | {cpu} |")
-    lines += ["", first_to_level(summaries)]
+        seconds = [s["axis_to_level"], s["cpu_to_level"]] if on_axis else [s["cpu_to_level"]]
+        row = f"| {label} | {area} | {s['reached']}/{s['seeds'] - s['failed']} | {to_level} |"
+        lines.append(row + "".join(f" {_number(value, 1)} |" for value in seconds))
+    lines += ["", first_to_level(summaries, on_axis)]
 
     lines += ["", "### Throughput", ""]
+    if on_axis:
+        lines += [throughput_axis(summaries, compute), ""]
     base = next((s["steps_per_second"] for label, s in summaries.items() if label == "DDPG"), None)
     lines += [
-        "| method | training steps/s (median) | ratio to DDPG | speed probe, CPU-seconds (median) |",
-        "|---|---|---|---|",
+        "| method | training steps/s (median) | ratio to DDPG | speed probe, CPU-seconds (median) |"
+        + (" measured ÷ compute axis |" if on_axis else ""),
+        "|---|---|---|---|" + ("---|" if on_axis else ""),
     ]
     for label in sorted(summaries, key=lambda label: -(summaries[label]["steps_per_second"] or 0)):
         speed = summaries[label]["steps_per_second"]
         ratio = f"{speed / base:.2f}" if speed and base else "–"
-        lines.append(f"| {label} | {_number(speed, 0)} | {ratio} | {_number(summaries[label]['probe'])} |")
+        row = f"| {label} | {_number(speed, 0)} | {ratio} | {_number(summaries[label]['probe'])} |"
+        lines.append(row + (f" {_number(summaries[label]['measured_over_model'], 2)} |" if on_axis else ""))
     if figure:
         lines += ["", f"![Learning curves on {task}]({figure})"]
     lines += ["", "### What it shows", "", verdict(summaries, ranked, spec.unit), ""]
     return "\n".join(lines)
 
 
-def first_to_level(summaries: dict[str, dict[str, Any]]) -> str:
-    """Which method reaches the level first in steps and which in CPU-seconds (medians over seeds that did)."""
+def throughput_axis(summaries: dict[str, dict[str, Any]], compute: dict[str, float]) -> str:
+    """The compute axis's throughput table: steps per CPU-second of each configuration, measured in one sitting."""
+    base = compute.get("DDPG")
+    lines = [
+        "The compute axis (`benchmarks.compute`, all configurations in turns in one sitting):",
+        "",
+        "| method | training steps per CPU-second | ratio to DDPG |",
+        "|---|---|---|",
+    ]
+    for label in sorted((label for label in summaries if compute.get(label)), key=lambda label: compute[label]):
+        ratio = f"{base / compute[label]:.2f}" if base else "–"
+        lines.append(f"| {label} | {1 / compute[label]:.0f} | {ratio} |")
+    missing = sorted(label for label in summaries if not compute.get(label))
+    if missing:
+        lines += ["", f"Not measured on the compute axis: {', '.join(missing)}."]
+    lines += [
+        "",
+        "As the runs measured it, over sittings (the probe column gives each method's machine speed; "
+        "measured ÷ compute axis is the runs' training CPU-seconds over their steps times the axis's cost):",
+    ]
+    return "\n".join(lines)
+
+
+def first_to_level(summaries: dict[str, dict[str, Any]], on_axis: bool = False) -> str:
+    """Which method reaches the level first in steps and which in CPU-seconds (medians over seeds that did):
+    on the compute axis when ``on_axis``, else the runs' own CPU-seconds."""
     parts = []
-    for key, unit, digits in (("steps_to_level", "steps", 0), ("cpu_to_level", "CPU-seconds", 1)):
+    cpu_key = "axis_to_level" if on_axis else "cpu_to_level"
+    for key, unit, digits in (("steps_to_level", "steps", 0), (cpu_key, "CPU-seconds", 1)):
         reached = {label: s[key] for label, s in summaries.items() if s[key] is not None}
         if reached:
             first = min(reached, key=lambda label: reached[label])
@@ -391,6 +458,60 @@ def across_tasks(
     return lines
 
 
+def axis_agreement(runs: list[dict[str, Any]], axis: dict[str, dict[str, float]], spread: float = 1.5) -> str:
+    """How far the runs' own CPU-seconds agree with the compute axis: the range, over configurations, of
+    the median ratio measured ÷ axis. On one machine speed, and with a constant cost per step, every
+    configuration's ratio is the same; a wide range says the machine's slowdown between the runs'
+    sittings and the axis's differed between configurations."""
+    ratios: dict[tuple[str, str], list[float]] = defaultdict(list)
+    for run in runs:
+        ratio = measured_over_model(run, axis.get(run["task"], {}).get(run["label"]))
+        if ratio is not None:
+            ratios[(run["task"], run["label"])].append(ratio)
+    if not ratios:
+        return ""
+    medians = {key: float(np.median(values)) for key, values in ratios.items()}
+    low, high = min(medians, key=medians.get), max(medians, key=medians.get)
+    text = (
+        f" The runs' own CPU-seconds divided by the axis's, per configuration (median over seeds), range from "
+        f"{medians[low]:.2f} ({low[1]} on {low[0]}) to {medians[high]:.2f} ({high[1]} on {high[0]}) over "
+        f"{len(medians)} configurations"
+    )
+    if medians[high] > spread * medians[low]:
+        text += (
+            ": more than 1.5 times apart, so the machine's speed did not change alike for all configurations "
+            "between the runs' sittings and the axis's, and CPU-seconds taken from different sittings would "
+            "not compare"
+        )
+    return text + "."
+
+
+def compute_paragraph(
+    results: Path, axis: dict[str, dict[str, float]], tasks: list[str], runs: list[dict[str, Any]] | None = None
+) -> str:
+    """Where the report's CPU-seconds come from: the compute axis where it was measured, else the runs."""
+    measured = [task for task in tasks if axis.get(task)]
+    if not measured:
+        return (
+            "Compute axis: not measured (`python -m benchmarks.compute --results RESULTS`), so CPU-seconds are "
+            "the runs' own, which compare only between runs made at one machine speed."
+        )
+    data = json.loads((results / compute_axis.FILE).read_text())["tasks"]
+    when = "; ".join(
+        f"{task} {data[task]['date']}, probe {np.mean(data[task]['probe_cpu_seconds']):.3f} s" for task in measured
+    )
+    text = (
+        "Compute axis: CPU-seconds in the learning curves, the level tables and the throughput tables are each "
+        "configuration's training CPU-seconds per step, all measured in turns in one sitting per task "
+        f"(`python -m benchmarks.compute`; {when}), times the steps; the runs' own CPU-seconds, made over "
+        "sittings at different machine speeds, stay beside them."
+    )
+    missing = [task for task in tasks if task not in measured]
+    if missing:
+        text += f" Not measured for {', '.join(missing)}: there, the runs' own CPU-seconds."
+    return text + axis_agreement(runs or [], axis)
+
+
 def build_report(results: Path, figures: bool = True) -> str:
     runs = load_runs(results)
     references_path = results / "references.json"
@@ -410,13 +531,15 @@ def build_report(results: Path, figures: bool = True) -> str:
         machine_speed(runs),
         "",
     ]
+    axis = compute_axis.load(results)
+    lines += [compute_paragraph(results, axis, sorted(by_task), runs), ""]
     lines += across_tasks(runs, references, results if figures else None)
     for task in [task for task in TASKS if task in by_task]:
         figure = None
         if figures:
             figure = f"figures/{task}.png"
-            draw.learning_curves(task, by_task[task], results / figure)
-        lines.append(task_section(task, by_task[task], references.get(task, {}), figure))
+            draw.learning_curves(task, by_task[task], results / figure, axis.get(task))
+        lines.append(task_section(task, by_task[task], references.get(task, {}), figure, axis.get(task)))
     return "\n".join(lines) + "\n"
 
 
