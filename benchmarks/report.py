@@ -21,6 +21,11 @@ Per task:
   the training CPU-seconds at which the evaluation score first reached the task's stated level;
   which method gets there first in steps and which in CPU-seconds;
 
+CPU-seconds come from the compute axis where ``RESULTS/compute.json`` has the task
+(``benchmarks.compute``: each configuration's cost per step, all measured in one sitting, times
+the steps), with the runs' own CPU-seconds beside them and how far the two agree; else from the
+runs alone, which compare only between runs made at one machine speed;
+
 then the reference controllers' scores, the throughput (training steps per second, evaluation
 left out, and the ratio to DDPG's runs in the same grid), small multiples of the learning
 curves against steps and CPU-seconds (``benchmarks.figures``), and a paragraph saying which
