@@ -40,6 +40,10 @@ ThesisCartPole-v0:
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106 107 108 109 110 111 112, the most runs solved, then the best mean
   # (the top trial on seed 100 alone: 3); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 107 108 109 110 111 112 --mode thesis --algos cai-var --tasks ThesisCartPole-v0
   # Command: python -m benchmarks.tune --mode thesis --algos cai-var --tasks ThesisCartPole-v0 --trials 24
+  # Since changed: the rates decay linearly to 0 (lin_0.01 for 0.01), so that the policy found by
+  # mid-run is kept to the end; 12 of 12 solved on tuning seeds 101-112 against 11 of 12 for the
+  # constant rate (python -m benchmarks.learning --methods CAI-var --tasks ThesisCartPole-v0 --seeds 12
+  # --first-seed 101 --set learning_rate='"lin_0.01"' --out benchmarks/results/cai-var-cartpole-decay.jsonl).
   policy: MlpPolicy
   variance: true  # CACLA+Var
   online: true
@@ -48,7 +52,7 @@ ThesisCartPole-v0:
   n_timesteps: 100000
   gamma: 0.99
   exploration_std: 0.3  # tuned for CAI, seeds 100-101
-  learning_rate: 0.01
+  learning_rate: lin_0.01
   policy_kwargs: "dict(net_arch=[64])"
   env_kwargs:
     reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps
