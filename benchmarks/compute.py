@@ -28,14 +28,15 @@ Each task's measurement is written, with its date, commit and ``speed_probe`` re
 """
 
 import argparse
+import json
 import statistics as stats
-import subprocess
 import time
 from pathlib import Path
 from typing import Any
 
 from benchmarks.atomic import write_json
 from benchmarks.configs import ConfigError, RunSpec, build_grid
+from benchmarks.defaults import commit
 
 REFERENCE = "DDPG"
 FILE = "compute.json"
@@ -48,11 +49,6 @@ def configurations(specs: list[RunSpec]) -> dict[str, dict[str, RunSpec]]:
     for spec in sorted(specs, key=lambda spec: spec.seed):
         chosen.setdefault(spec.task, {}).setdefault(spec.label, spec)
     return chosen
-
-
-def _commit() -> str:
-    result = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
-    return result.stdout.strip() or "unknown"
 
 
 def measure_task(
@@ -119,7 +115,7 @@ def measure_task(
         configs[label] = {"cpu_seconds_per_step": ratio * base, "ratio_to_reference": ratio, "rounds": values}
     return {
         "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-        "commit": _commit(),
+        "commit": commit(),
         "steps": steps,
         "rounds": rounds,
         "reference": reference,
@@ -130,8 +126,6 @@ def measure_task(
 
 def load(results: Path) -> dict[str, dict[str, float]]:
     """``{task: {label: CPU-seconds per step}}`` from ``results/compute.json`` (empty when absent)."""
-    import json
-
     path = results / FILE
     if not path.exists():
         return {}
@@ -147,8 +141,6 @@ def load(results: Path) -> dict[str, dict[str, float]]:
 
 
 def main(argv: list[str] | None = None) -> None:
-    import json
-
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--suite", default="thesis", help="quick, thesis or full")
     parser.add_argument("--results", type=Path, required=True, help="the suite's results folder")

@@ -149,7 +149,6 @@ def summarize_method(runs: list[dict[str, Any]], level: float, seconds_per_step:
         "reached": sum(step is not None for step in reached),
         "steps_to_level": float(np.median(to_level)) if to_level else None,
         "cpu_to_level": float(np.median(cpu_reached)) if cpu_reached else None,
-        "seconds_per_step": seconds_per_step,
         "axis_to_level": float(np.median(to_level)) * seconds_per_step if to_level and seconds_per_step else None,
         "measured_over_model": float(np.median(ratios)) if ratios else None,
     }
