@@ -97,3 +97,43 @@ def test_rates_take_the_zoos_linear_notation():
     for name, value in (("learning_rate", "exp_0.01"), ("actor_learning_rate", "lin_-1"), ("learning_rate", "lin_")):
         with pytest.raises(ValueError, match=f"{name}=.*lin_<initial value>"):
             CAI("MlpPolicy", "ThesisTracking-v0", **{name: value})
+
+
+def test_exploration_std_decays_on_its_schedule_during_learn():
+    # "lin_0.5": σ falls linearly from 0.5 to 0 over the run. The noise drawn at each step (the sample the
+    # actor's rule keeps with improve_toward="sampled", minus the greedy action just before it) has that σ.
+    import numpy as np
+    import torch as th
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class Record(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.noise = {}
+
+        def _on_rollout_start(self):
+            self.greedy = self.model._greedy_scaled_action(th.as_tensor(self.model._last_obs)).numpy()
+
+        def _on_step(self):
+            self.noise[self.num_timesteps] = self.locals["buffer_actions"][0] - self.greedy[0]
+            return True
+
+    recorder = Record()
+    settings = {**CAI.presets["thesis"], "learning_starts": 0, "improve_toward": "sampled", "seed": 0}
+    model = CAI("MlpPolicy", "ThesisTracking-v0", **settings, exploration_std="lin_0.5")
+    assert model.exploration_std_schedule(1.0) == pytest.approx(0.5)
+    model.learn(4000, callback=recorder)
+    early = np.array([recorder.noise[t] for t in range(1, 401)])
+    late = np.array([recorder.noise[t] for t in range(3601, 4001)])
+    # σ falling linearly from a to b over a stretch: the noise's root mean square is √((a² + ab + b²) / 3)
+    rms = lambda a, b: ((a * a + a * b + b * b) / 3) ** 0.5  # noqa: E731
+    assert np.sqrt(np.mean(early**2)) == pytest.approx(rms(0.5, 0.45), rel=0.06)  # the first tenth
+    assert np.sqrt(np.mean(late**2)) == pytest.approx(rms(0.05, 0.0), rel=0.06)  # the last
+    assert model._exploration_sigma == pytest.approx(0.0, abs=1e-6)
+
+
+def test_exploration_std_takes_the_zoos_linear_notation_and_refuses_the_rest():
+    assert CAI("MlpPolicy", "ThesisTracking-v0", exploration_std=0.2).exploration_std_schedule(0.1) == 0.2
+    for value in ("lin_0", "exp_0.3", "lin_x", -0.1, float("nan"), True):
+        with pytest.raises(ValueError, match="exploration_std="):
+            CAI("MlpPolicy", "ThesisTracking-v0", exploration_std=value)

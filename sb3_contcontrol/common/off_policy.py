@@ -32,6 +32,18 @@ EXPLORATION_CENTERS = ("clipped", "raw")
 SelfThesisAlgorithm = TypeVar("SelfThesisAlgorithm", bound="ThesisOffPolicyAlgorithm")
 
 
+def linear_schedule(name: str, value: str) -> Schedule:
+    """rl-zoo3's ``"lin_<initial value>"`` (a value > 0, decaying linearly to 0 over the run) as SB3's
+    ``LinearSchedule``; anything else is refused with a message naming ``name``."""
+    try:
+        initial = float(value[4:]) if value.startswith("lin_") else math.nan
+    except ValueError:
+        initial = math.nan
+    if math.isfinite(initial) and initial > 0:
+        return LinearSchedule(initial, 0.0, 1.0)
+    raise ValueError(f"{name}={value!r} is not a schedule: expected 'lin_<initial value>' with a value > 0")
+
+
 def parse_rate(name: str, value: float | str | Schedule | None, allow_none: bool = False) -> float | Schedule | None:
     """A learning rate as given: a number > 0, a schedule, or rl-zoo3's ``"lin_<initial value>"``
     (decaying linearly to 0 over the run), which becomes SB3's ``LinearSchedule``."""
@@ -40,16 +52,24 @@ def parse_rate(name: str, value: float | str | Schedule | None, allow_none: bool
     if callable(value):
         return value
     if isinstance(value, str):
-        try:
-            initial = float(value[4:]) if value.startswith("lin_") else math.nan
-        except ValueError:
-            initial = math.nan
-        if math.isfinite(initial) and initial > 0:
-            return LinearSchedule(initial, 0.0, 1.0)
-        raise ValueError(f"{name}={value!r} is not a schedule: expected 'lin_<initial value>' with a value > 0")
+        return linear_schedule(name, value)
     if not (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0):
         raise ValueError(f"{name}={value!r} is out of range: expected a number > 0, a schedule or 'lin_<value>'")
     return value
+
+
+def parse_exploration_std(value: float | str | Schedule) -> float | Schedule:
+    """σ of Gaussian exploration as given: a number >= 0, a schedule of the remaining progress, or
+    rl-zoo3's ``"lin_<initial value>"`` (decaying linearly to 0 over the run)."""
+    if callable(value):
+        return value
+    if isinstance(value, str):
+        return linear_schedule("exploration_std", value)
+    if not (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value >= 0):
+        raise ValueError(
+            f"exploration_std={value!r} is out of range: expected a number >= 0, a schedule or 'lin_<value>'"
+        )
+    return float(value)
 
 
 def parse_actor_update_probability(value: float | str | Schedule) -> float | Schedule:
@@ -70,8 +90,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
     """SB3's off-policy algorithm with what the thesis's four methods share.
 
     - **Exploration** (thesis 3.3): ``"gaussian"`` adds N(0, σ²) to the greedy action in the
-      scaled space [-1, 1]^d (σ fixed, 0.1 in the thesis); ``"epsilon_greedy"`` takes a uniform
-      random action with probability ε, which decays exponentially from
+      scaled space [-1, 1]^d (σ fixed, 0.1 in the thesis; ``exploration_std`` may also be a schedule);
+      ``"epsilon_greedy"`` takes a uniform random action with probability ε, which decays exponentially from
       ``exploration_initial_eps`` to ``exploration_final_eps`` over ``exploration_fraction`` of
       the run (1 to 0.01 over the whole run in the thesis); None adds nothing. An SB3
       ``action_noise``, if given, is added on top. Executed actions are clipped to [-1, 1].
@@ -98,7 +118,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
     :param train_freq: update the model every ``train_freq`` steps (replay mode)
     :param gradient_steps: gradient steps after each rollout (replay mode)
     :param exploration: ``"gaussian"``, ``"epsilon_greedy"`` or None
-    :param exploration_std: σ of Gaussian exploration in the scaled action space (>= 0)
+    :param exploration_std: σ of Gaussian exploration in the scaled action space: a number >= 0 (fixed, as
+        in the thesis), a schedule of the remaining progress, or ``"lin_<initial value>"`` (decaying linearly to 0)
     :param exploration_center: Gaussian noise is added to ``"clipped"`` clip(A(s)) (the default) or to
         ``"raw"`` A(s), the actor's unclipped output; the sum is clipped either way
     :param exploration_initial_eps: ε at the start of the run, in (0, 1]
@@ -181,8 +202,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             raise ValueError(
                 f"exploration_center={exploration_center!r} is unknown: expected one of {EXPLORATION_CENTERS}"
             )
-        if not (isinstance(exploration_std, (int, float)) and math.isfinite(exploration_std) and exploration_std >= 0):
-            raise ValueError(f"exploration_std={exploration_std!r} is out of range: expected a number >= 0")
+        exploration_std = parse_exploration_std(exploration_std)
         for name, value in (
             ("exploration_initial_eps", exploration_initial_eps),
             ("exploration_final_eps", exploration_final_eps),
@@ -224,7 +244,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         self.online = online
         self.actor_learning_rate = actor_learning_rate
         self.exploration = exploration
-        self.exploration_std = float(exploration_std)
+        self.exploration_std = exploration_std
         self.exploration_center = exploration_center
         self.exploration_initial_eps = float(exploration_initial_eps)
         self.exploration_final_eps = float(exploration_final_eps)
@@ -248,6 +268,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             self.exploration_initial_eps, self.exploration_final_eps, self.exploration_fraction
         )
         self.actor_update_schedule = FloatSchedule(self.actor_update_probability)
+        self.exploration_std_schedule = FloatSchedule(self.exploration_std)
+        self._exploration_sigma = self.exploration_std_schedule(self._current_progress_remaining)
         if self.online:
             stateful = (th.nn.modules.batchnorm._BatchNorm, th.nn.modules.dropout._DropoutNd)
             if any(isinstance(module, stateful) for module in self.policy.modules()):
@@ -336,6 +358,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         # more each update: they are computed when the logger writes somewhere (verbose >= 1,
         # TensorBoard, or a logger set with set_logger), in both modes.
         self._log_diagnostics = bool(self.logger.output_formats)
+        self._exploration_sigma = self.exploration_std_schedule(self._current_progress_remaining)
         return result
 
     # ---- acting -------------------------------------------------------------------------
@@ -347,8 +370,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             return super()._sample_action(learning_starts, action_noise, n_envs)
         observation = th.as_tensor(self._last_obs, device=self.device)
         scaled_action = self._exploration_center_action(observation).cpu().numpy()
-        if self.exploration == "gaussian" and self.exploration_std > 0:
-            scaled_action = scaled_action + np.random.normal(0.0, self.exploration_std, scaled_action.shape)
+        if self.exploration == "gaussian" and self._exploration_sigma > 0:
+            scaled_action = scaled_action + np.random.normal(0.0, self._exploration_sigma, scaled_action.shape)
         elif self.exploration == "epsilon_greedy":
             explore = np.random.random_sample(n_envs) < self.exploration_rate
             if explore.any():
@@ -408,7 +431,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             self.exploration_rate = self.exploration_schedule(self._current_progress_remaining)
             self.logger.record("rollout/exploration_rate", self.exploration_rate)
         elif self.exploration == "gaussian":
-            self.logger.record("rollout/exploration_std", self.exploration_std)
+            self._exploration_sigma = self.exploration_std_schedule(self._current_progress_remaining)
+            self.logger.record("rollout/exploration_std", self._exploration_sigma)
 
     # ---- thesis mode: the latest transition instead of a replay buffer -------------------
 
