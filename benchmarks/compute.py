@@ -124,20 +124,29 @@ def measure_task(
     }
 
 
-def load(results: Path) -> dict[str, dict[str, float]]:
-    """``{task: {label: CPU-seconds per step}}`` from ``results/compute.json`` (empty when absent)."""
+def read(results: Path) -> dict[str, Any]:
+    """``results/compute.json`` as written, ``{"tasks": {task: measurement}}`` (no tasks when absent)."""
     path = results / FILE
-    if not path.exists():
-        return {}
-    data = json.loads(path.read_text())
+    data = json.loads(path.read_text()) if path.exists() else {}
+    data.setdefault("tasks", {})
+    return data
+
+
+def per_step(data: dict[str, Any]) -> dict[str, dict[str, float]]:
+    """``{task: {label: CPU-seconds per step}}`` from what :func:`read` returns; failed configurations left off."""
     return {
         task: {
             label: entry["cpu_seconds_per_step"]
             for label, entry in measured["configurations"].items()
             if "cpu_seconds_per_step" in entry
         }
-        for task, measured in data.get("tasks", {}).items()
+        for task, measured in data["tasks"].items()
     }
+
+
+def load(results: Path) -> dict[str, dict[str, float]]:
+    """``{task: {label: CPU-seconds per step}}`` from ``results/compute.json`` (empty when absent)."""
+    return per_step(read(results))
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -158,8 +167,7 @@ def main(argv: list[str] | None = None) -> None:
         methods = args.methods and sorted(set(args.methods) | {REFERENCE})
         by_task = configurations(build_grid(args.suite, methods=methods, tasks=args.tasks))
         path = args.results / FILE
-        data = json.loads(path.read_text()) if path.exists() else {}
-        data.setdefault("tasks", {})
+        data = read(args.results)
         for task, specs in by_task.items():
             if task in data["tasks"] and not args.again:
                 print(f"{task}: already measured ({data['tasks'][task]['date']}); --again to measure it again")

@@ -490,17 +490,19 @@ def axis_agreement(runs: list[dict[str, Any]], axis: dict[str, dict[str, float]]
     return text + "."
 
 
-def compute_paragraph(
-    results: Path, axis: dict[str, dict[str, float]], tasks: list[str], runs: list[dict[str, Any]] | None = None
-) -> str:
-    """Where the report's CPU-seconds come from: the compute axis where it was measured, else the runs."""
+def compute_paragraph(measurements: dict[str, Any], tasks: list[str], runs: list[dict[str, Any]] | None = None) -> str:
+    """Where the report's CPU-seconds come from: the compute axis where it was measured, else the runs.
+
+    :param measurements: ``compute.json`` as :func:`benchmarks.compute.read` returns it
+    """
+    axis = compute_axis.per_step(measurements)
+    data = measurements["tasks"]
     measured = [task for task in tasks if axis.get(task)]
     if not measured:
         return (
             "Compute axis: not measured (`python -m benchmarks.compute --results RESULTS`), so CPU-seconds are "
             "the runs' own, which compare only between runs made at one machine speed."
         )
-    data = json.loads((results / compute_axis.FILE).read_text())["tasks"]
     when = "; ".join(
         f"{task} {data[task]['date']}, probe {np.mean(data[task]['probe_cpu_seconds']):.3f} s" for task in measured
     )
@@ -535,8 +537,9 @@ def build_report(results: Path, figures: bool = True) -> str:
         machine_speed(runs),
         "",
     ]
-    axis = compute_axis.load(results)
-    lines += [compute_paragraph(results, axis, sorted(by_task), runs), ""]
+    measurements = compute_axis.read(results)
+    axis = compute_axis.per_step(measurements)
+    lines += [compute_paragraph(measurements, sorted(by_task), runs), ""]
     lines += across_tasks(runs, references, results if figures else None)
     for task in [task for task in TASKS if task in by_task]:
         figure = None

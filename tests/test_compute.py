@@ -172,7 +172,7 @@ def test_the_report_puts_evaluations_on_the_compute_axis(tmp_path):
     assert "more than 1.5 times apart" in text
     runs[2]["train_cpu_seconds"] = 40.0  # DDPG's ratio 2.0 now, as CAI's: the runs agree with the axis
     assert "more than 1.5 times apart" not in report.compute_paragraph(
-        tmp_path, compute.load(tmp_path), ["ThesisCartPole-v0"], runs
+        compute.read(tmp_path), ["ThesisCartPole-v0"], runs
     )
     report.build_report(tmp_path, figures=True)  # the lower row on the axis
     assert (tmp_path / "figures" / "ThesisCartPole-v0.png").stat().st_size > 1000
