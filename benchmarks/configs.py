@@ -175,16 +175,20 @@ def build_grid(
     methods: list[str] | None = None,
     tasks: list[str] | None = None,
     steps: int | None = None,
+    modes: list[str] | None = None,
 ) -> list[RunSpec]:
     """Every run of a suite (optionally narrowed), with its hyperparameters read and checked.
 
     ``seeds`` (when given) is every row's number of seeds, overriding the suite's per-row counts.
+    ``modes`` narrows the thesis methods' rows to those modes; the baselines, which have none, stay
+    (``methods`` narrows them).
     """
     if suite_name not in SUITES:
         raise ConfigError(f"unknown suite {suite_name!r}: expected one of {list(SUITES)}")
     suite = SUITES[suite_name]
     chosen_methods = select(methods, (*suite.methods, *suite.baselines), "method")
     chosen_tasks = select(tasks, suite.tasks, "task")
+    chosen_modes = select(modes, suite.modes, "mode")
     if seeds is not None and seeds < 1:
         raise ConfigError(f"seeds={seeds}: expected at least 1")
     if steps is not None and steps < 1:
@@ -193,6 +197,8 @@ def build_grid(
     for task in chosen_tasks:
         for method in chosen_methods:
             for exploration, mode in suite.variants(method):
+                if mode is not None and mode not in chosen_modes:
+                    continue
                 path = config_path(method, mode)
                 entries = load_yaml(path)
                 if task not in entries:

@@ -319,6 +319,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--methods", nargs="+", default=None, help="a subset of the suite's methods and baselines")
     parser.add_argument("--tasks", nargs="+", default=None, help="a subset of the suite's tasks")
     parser.add_argument("--steps", type=int, default=None, help="the budget of every run (default: the suite's)")
+    parser.add_argument(
+        "--modes", nargs="+", default=None, help="the thesis methods' modes: thesis and/or replay (baselines stay)"
+    )
     parser.add_argument("--jobs", type=int, default=None, help="runs at once (default: the number of cores)")
     parser.add_argument("--backend", default="local", choices=["local", "ray"])
     parser.add_argument("--address", default=None, help="Ray cluster address (default: start a local Ray)")
@@ -334,7 +337,7 @@ def main(argv: list[str] | None = None) -> None:
     from benchmarks.report import write_report
 
     try:
-        specs = build_grid(args.suite, args.seeds, args.methods, args.tasks, args.steps)
+        specs = build_grid(args.suite, args.seeds, args.methods, args.tasks, args.steps, args.modes)
         results = args.results or Path("results") / args.suite
         start = time.perf_counter()
         ran = run_grid(specs, results, args.jobs, args.backend, args.address, max_slowdown=args.max_slowdown)

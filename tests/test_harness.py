@@ -231,6 +231,7 @@ def test_ray_backend_runs_the_tiny_grid(tmp_path):
         ({"suite_name": "quick", "methods": ["SAC"]}, ["method", "SAC"]),
         ({"suite_name": "quick", "tasks": ["Pendulum-v1"]}, ["task", "Pendulum-v1"]),
         ({"suite_name": "quick", "seeds": 0}, ["seeds"]),
+        ({"suite_name": "quick", "modes": ["offline"]}, ["mode", "offline", "thesis"]),
     ],
 )
 def test_unknown_names_are_refused(kwargs, words):
@@ -314,3 +315,6 @@ def test_the_thesis_suite_is_the_comparison_issue_13_names():
     )
     assert {spec.steps for spec in specs} == {100_000}
     assert len(build_grid("thesis", seeds=2)) == (7 * 2 + 7 + 3) * 3 * 2  # --seeds: every row alike
+    # --modes thesis: the thesis-mode rows first, with the baselines; the costly replay rows later
+    narrowed = Counter(spec.mode for spec in build_grid("thesis", modes=["thesis"]))
+    assert narrowed == {"thesis": 420, None: rows["DDPG"] + rows["TD3"] + rows["TQC"]}
