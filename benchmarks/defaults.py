@@ -17,6 +17,14 @@ changes; its runs carry their ``overrides``, and the table shows the defaults on
 ``policy_kwargs`` may be given as rl-zoo3 writes it, a string (``--set
 policy_kwargs='"dict(activation_fn=nn.ReLU)"'``): it is parsed as the zoo's files are, without eval.
 
+``--curve-every N`` also scores the greedy policy every N steps during training (3 of the evaluation
+episodes) and counts, over each N steps, how the training episodes ended (the cart past |x| = 2.4,
+the pole past 12 degrees, or the 1000 steps): the run's ``curve`` and ``endings``. It shows a policy
+that balanced and then lost it, which the final score alone cannot:
+
+    python -m benchmarks.defaults --classes ADHDP --seeds 1 --first-seed 2 --curve-every 5000 \\
+        --out benchmarks/results/defaults-cartpole-curves.jsonl
+
 ``--classes DDPG`` is the reference for ADHDP's row: SB3's DDPG set up as ADHDP's defaults are (its
 networks, Gaussian exploration N(0, σ²) with ADHDP's σ; every other default is already the same,
 which a test checks), trained for the same 100,000 steps. Where it fails as ADHDP does, the
@@ -70,7 +78,39 @@ def ddpg_as_adhdp() -> dict:
     return {"action_noise": noise, "policy_kwargs": {"net_arch": list(adhdp.actor.net_arch)}}
 
 
-def run(name: str, seed: int, overrides: dict | None = None) -> dict:
+def training_monitor(every: int):
+    """A callback that records the greedy curve and the training episodes' endings every ``every`` steps."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    from benchmarks.scoring import evaluate
+
+    class Monitor(BaseCallback):
+        def __init__(self) -> None:
+            super().__init__()
+            self.curve: list[list[float]] = []
+            self.endings: list[list[int]] = []
+            self._block = [0, 0, 0]  # the cart out, the pole down, the episode's 1000 steps
+
+        def _on_step(self) -> bool:
+            for done, info in zip(self.locals["dones"], self.locals["infos"], strict=True):
+                if done:
+                    if info.get("TimeLimit.truncated", False):
+                        self._block[2] += 1
+                    elif abs(info["terminal_observation"][0]) > 1.0:  # x / 2.4 past 1
+                        self._block[0] += 1
+                    else:
+                        self._block[1] += 1
+            if self.num_timesteps % every == 0:
+                scores = evaluate(self.model, TASK, n_episodes=3)
+                self.curve.append([self.num_timesteps, float(scores.mean())])
+                self.endings.append([self.num_timesteps, *self._block])
+                self._block = [0, 0, 0]
+            return True
+
+    return Monitor()
+
+
+def run(name: str, seed: int, overrides: dict | None = None, curve_every: int = 0) -> dict:
     import torch as th
 
     import sb3_contcontrol
@@ -78,15 +118,17 @@ def run(name: str, seed: int, overrides: dict | None = None) -> dict:
 
     th.set_num_threads(1)
     start = time.perf_counter()
+    monitor = training_monitor(curve_every) if curve_every else None
     if name in REFERENCES:
         from stable_baselines3 import DDPG
 
         model = DDPG("MlpPolicy", TASK, seed=seed, **{**ddpg_as_adhdp(), **constructor_kwargs(overrides)})
-        model.learn(STEPS)
+        model.learn(STEPS, callback=monitor)
     else:
         model = getattr(sb3_contcontrol, name)("MlpPolicy", TASK, seed=seed, **constructor_kwargs(overrides))
-        model.learn()
+        model.learn(callback=monitor)
     scores = evaluate(model, TASK, n_episodes=10)
+    extra = {"curve": monitor.curve, "endings": monitor.endings} if monitor else {}
     return {
         "class": name,
         "task": TASK,
@@ -97,6 +139,7 @@ def run(name: str, seed: int, overrides: dict | None = None) -> dict:
         "final_scores": scores.tolist(),
         "final_score": float(scores.mean()),
         "seconds": time.perf_counter() - start,
+        **extra,
     }
 
 
@@ -131,14 +174,17 @@ def main() -> None:
     parser.add_argument("--set", nargs="*", default=[], help="a candidate default, as key=json")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--out", type=Path, default=RESULTS / "defaults-cartpole.jsonl")
+    parser.add_argument("--curve-every", type=int, default=0, help="score the greedy policy every N steps (0: never)")
     args = parser.parse_args()
+    if args.curve_every < 0:
+        parser.error(f"--curve-every={args.curve_every} is out of range: expected 0 (off) or a number of steps > 0")
 
     overrides = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.set}
     shown = json.dumps(overrides, sort_keys=True)
     todo = plan(load(args.out), args.classes, range(args.first_seed, args.first_seed + args.seeds), overrides)
     print(f"{len(todo)} runs to do", flush=True)
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        for future in as_completed([pool.submit(run, name, seed, overrides) for name, seed in todo]):
+        for future in as_completed([pool.submit(run, name, seed, overrides, args.curve_every) for name, seed in todo]):
             record = future.result()
             append(args.out, record)
             print(

@@ -500,3 +500,25 @@ def test_the_ddpg_reference_is_set_up_as_adhdps_plain_constructor():
 
     assert hidden(ddpg.actor) == hidden(adhdp.actor) == [("Linear", 64), ("ReLU", None)] * 2
     assert hidden(ddpg.critic) == hidden(adhdp.critic)
+
+
+def test_defaults_monitor_counts_every_training_episode_by_how_it_ended():
+    from stable_baselines3.common.callbacks import ConvertCallback
+
+    from benchmarks import defaults
+    from sb3_contcontrol import CAI
+
+    model = CAI("MlpPolicy", defaults.TASK, seed=0, learning_starts=0)
+    monitor = defaults.training_monitor(150)
+    episodes = []
+
+    def count(_locals, _globals):
+        episodes.append(int(_locals["dones"].sum()))
+        return True
+
+    model.learn(300, callback=[monitor, ConvertCallback(count)])
+    assert [t for t, _ in monitor.curve] == [150, 300]
+    assert all(1 <= score <= 1000 for _, score in monitor.curve)
+    assert [row[0] for row in monitor.endings] == [150, 300]
+    # an untrained policy drops the pole within 300 steps, several times: each ending counted once
+    assert sum(sum(row[1:]) for row in monitor.endings) == sum(episodes) > 1
