@@ -207,3 +207,31 @@ def test_each_update_is_counted():
     replay = replay_model(ADHDP, [(S, A, 0.2, S_NEXT, False)])
     replay.train(gradient_steps=2, batch_size=4)
     assert replay._n_updates == 2
+
+
+def test_n_step_returns_bootstrap_with_the_buffers_discount():
+    from stable_baselines3.common.buffers import NStepReplayBuffer
+
+    model = replay_model(ADHDP, [(S, A, 0.2, S_NEXT, False)], actor_update_probability=0.0, n_steps=3)
+    assert isinstance(model.replay_buffer, NStepReplayBuffer) and model.replay_buffer.n_steps == 3
+    sample = model._sample_replay
+    # An n-step sample carries its own discount, γ^k for the k rewards it summed: the target must use it.
+    model._sample_replay = lambda batch_size: sample(batch_size)._replace(discounts=th.full((batch_size, 1), 0.5))
+    shift_parameters(model.critic_target, 0.3)
+    with th.no_grad():
+        next_q = float(model.critic_target(tensor(S_NEXT), model.actor_target(tensor(S_NEXT)).clamp(-1, 1)))
+    assert abs(next_q) > 0.05
+    target = 0.2 + 0.5 * next_q
+    critic_before = snapshot(model.critic)
+    model.train(gradient_steps=1, batch_size=1)
+    value = critic_before(tensor(S), tensor(A))
+    grads = th.autograd.grad(value, list(critic_before.parameters()))
+    for before, grad, after in zip(critic_before.parameters(), grads, model.critic.parameters(), strict=True):
+        th.testing.assert_close(after, before + 0.05 * (target - float(value.detach())) * grad)
+
+
+def test_n_steps_is_checked_at_construction():
+    with pytest.raises(ValueError, match="n_steps=0 is out of range: expected an integer >= 1"):
+        ADHDP("MlpPolicy", "ThesisCartPole-v0", n_steps=0)
+    with pytest.raises(ValueError, match="n_steps=3 needs replay mode"):
+        ADHDP("MlpPolicy", "ThesisCartPole-v0", online=True, n_steps=3)

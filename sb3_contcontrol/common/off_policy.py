@@ -132,6 +132,9 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
     :param action_noise: an SB3 action noise added after the exploration above
     :param replay_buffer_class: replay buffer class (replay mode)
     :param replay_buffer_kwargs: keyword arguments for the replay buffer
+    :param n_steps: n-step returns in replay mode (SB3's ``NStepReplayBuffer``): the target sums n
+        discounted rewards before it bootstraps, r_t + γ r_{t+1} + ... + γ^n Q'(s_{t+n}, ...), and stops at a
+        terminal state; 1 (the default) is the one-step target of the thesis. Thesis mode takes 1 only
     :param optimize_memory_usage: SB3's memory-efficient replay buffer
     :param stats_window_size: episodes averaged in the rollout logs
     :param tensorboard_log: the log location for tensorboard (if None, no logging)
@@ -171,6 +174,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         action_noise: ActionNoise | None = None,
         replay_buffer_class: type[ReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
+        n_steps: int = 1,
         optimize_memory_usage: bool = False,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
@@ -203,6 +207,10 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
                 f"exploration_center={exploration_center!r} is unknown: expected one of {EXPLORATION_CENTERS}"
             )
         exploration_std = parse_exploration_std(exploration_std)
+        if not (isinstance(n_steps, int) and not isinstance(n_steps, bool) and n_steps >= 1):
+            raise ValueError(f"n_steps={n_steps!r} is out of range: expected an integer >= 1")
+        if online and n_steps != 1:
+            raise ValueError(f"n_steps={n_steps!r} needs replay mode: thesis mode (online=True) takes n_steps=1 only")
         for name, value in (
             ("exploration_initial_eps", exploration_initial_eps),
             ("exploration_final_eps", exploration_final_eps),
@@ -229,6 +237,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             action_noise=action_noise,
             replay_buffer_class=replay_buffer_class,
             replay_buffer_kwargs=replay_buffer_kwargs,
+            n_steps=n_steps,
             optimize_memory_usage=optimize_memory_usage,
             policy_kwargs=policy_kwargs,
             stats_window_size=stats_window_size,
