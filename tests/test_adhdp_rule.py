@@ -158,11 +158,9 @@ def test_replay_mode_target_uses_the_target_networks_clips_and_stops_at_terminal
     assert abs(next_q - unclipped) > 1e-3 and abs(next_q - online) > 0.1
     target = 0.2 + (0.0 if done else model.gamma * next_q)
     critic_before = snapshot(model.critic)
+    td_error = target - q(model, S, A)
     model.train(gradient_steps=1, batch_size=4)
-    value = critic_before(tensor(S), tensor(A))
-    grads = th.autograd.grad(value, list(critic_before.parameters()))
-    for before, grad, after in zip(critic_before.parameters(), grads, model.critic.parameters(), strict=True):
-        th.testing.assert_close(after, before + 0.05 * (target - float(value.detach())) * grad)
+    critic_step(model, critic_before, td_error, 0.05)
 
 
 def test_the_actor_output_is_tanh_by_default_and_linear_by_name():
@@ -223,11 +221,9 @@ def test_n_step_returns_bootstrap_with_the_buffers_discount():
     assert abs(next_q) > 0.05
     target = 0.2 + 0.5 * next_q
     critic_before = snapshot(model.critic)
+    td_error = target - q(model, S, A)
     model.train(gradient_steps=1, batch_size=1)
-    value = critic_before(tensor(S), tensor(A))
-    grads = th.autograd.grad(value, list(critic_before.parameters()))
-    for before, grad, after in zip(critic_before.parameters(), grads, model.critic.parameters(), strict=True):
-        th.testing.assert_close(after, before + 0.05 * (target - float(value.detach())) * grad)
+    critic_step(model, critic_before, td_error, 0.05)
 
 
 def test_n_steps_is_checked_at_construction():
