@@ -26,9 +26,9 @@ that balanced and then lost it, which the final score alone cannot:
         --out benchmarks/results/defaults-cartpole-curves.jsonl
 
 ``--classes DDPG`` is the reference for ADHDP's row: SB3's DDPG set up as ADHDP's defaults are (its
-networks, Gaussian exploration N(0, σ²) with ADHDP's σ; every other default is already the same,
-which a test checks), trained for the same 100,000 steps. Where it fails as ADHDP does, the
-defaults' method fails, not this project's implementation of it.
+networks, Gaussian exploration N(0, σ²) with ADHDP's σ, its n-step return and learning-rate schedule;
+every other default is already the same, which a test checks), trained for the same 100,000 steps.
+Where it fails as ADHDP does, the defaults' method fails, not this project's implementation of it.
 """
 
 import argparse
@@ -67,7 +67,8 @@ def constructor_kwargs(overrides: dict | None) -> dict:
 
 
 def ddpg_as_adhdp() -> dict:
-    """DDPG's keywords that make it ADHDP's plain constructor: ADHDP's networks and its Gaussian exploration."""
+    """DDPG's keywords that make it ADHDP's plain constructor: ADHDP's networks, its Gaussian exploration,
+    its n-step return and its (decaying) learning rate."""
     from stable_baselines3.common.noise import NormalActionNoise
 
     from sb3_contcontrol import ADHDP
@@ -75,7 +76,12 @@ def ddpg_as_adhdp() -> dict:
     adhdp = ADHDP("MlpPolicy", TASK)  # read off a plain constructor, so the two cannot drift apart
     n_actions = adhdp.action_space.shape[0]
     noise = NormalActionNoise(np.zeros(n_actions), np.full(n_actions, adhdp.exploration_std))
-    return {"action_noise": noise, "policy_kwargs": {"net_arch": list(adhdp.actor.net_arch)}}
+    return {
+        "action_noise": noise,
+        "policy_kwargs": {"net_arch": list(adhdp.actor.net_arch)},
+        "n_steps": adhdp.n_steps,
+        "learning_rate": adhdp.learning_rate,
+    }
 
 
 def training_monitor(every: int):

@@ -43,6 +43,7 @@ def replay_model(algorithm, transitions, learning_rate=0.05, **kwargs):
     from stable_baselines3.common.logger import configure
 
     policy_kwargs = {"optimizer_class": th.optim.SGD, **kwargs.pop("policy_kwargs", {})}
+    kwargs.setdefault("n_steps", 1)  # one-step targets unless a test asks (ADHDP's default is 3)
     model = algorithm(
         "MlpPolicy",
         kwargs.pop("env", "ThesisCartPole-v0"),

@@ -226,6 +226,23 @@ def test_n_step_returns_bootstrap_with_the_buffers_discount():
     critic_step(model, critic_before, td_error, 0.05)
 
 
+def test_plain_constructor_takes_three_step_returns_and_a_decaying_rate_the_presets_neither():
+    from stable_baselines3.common.buffers import NStepReplayBuffer
+
+    plain = ADHDP("MlpPolicy", "ThesisCartPole-v0")
+    assert plain.n_steps == 3 and isinstance(plain.replay_buffer, NStepReplayBuffer)
+    assert plain.replay_buffer.n_steps == 3 and plain.replay_buffer.gamma == plain.gamma
+    assert [plain.lr_schedule(p) for p in (1.0, 0.25)] == pytest.approx([1e-3, 2.5e-4])
+    assert plain.actor_lr_schedule(0.25) == pytest.approx(2.5e-4)
+    online = ADHDP("MlpPolicy", "ThesisCartPole-v0", online=True)  # thesis mode: one-step, no error
+    assert online.n_steps == 1
+    for mode in ("thesis", "replay"):
+        preset = ADHDP("MlpPolicy", "ThesisCartPole-v0", **ADHDP.presets[mode])
+        assert preset.n_steps == 1 and not isinstance(preset.replay_buffer, NStepReplayBuffer), mode
+        assert preset.lr_schedule(0.25) == preset.lr_schedule(1.0), mode
+    assert ADHDP("MlpPolicy", "ThesisCartPole-v0", n_steps=1).n_steps == 1
+
+
 def test_n_steps_is_checked_at_construction():
     with pytest.raises(ValueError, match="n_steps=0 is out of range: expected an integer >= 1"):
         ADHDP("MlpPolicy", "ThesisCartPole-v0", n_steps=0)

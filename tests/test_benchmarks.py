@@ -487,9 +487,14 @@ def test_the_ddpg_reference_is_set_up_as_adhdps_plain_constructor():
     from sb3_contcontrol import ADHDP
 
     adhdp, ddpg = ADHDP("MlpPolicy", TASK), DDPG("MlpPolicy", TASK, **ddpg_as_adhdp())
-    for name in ("buffer_size", "learning_starts", "batch_size", "tau", "gamma", "gradient_steps"):
+    for name in ("buffer_size", "learning_starts", "batch_size", "tau", "gamma", "gradient_steps", "n_steps"):
         assert getattr(ddpg, name) == getattr(adhdp, name), name
-    assert ddpg.learning_rate == adhdp.learning_rate
+    assert ddpg.replay_buffer.n_steps == adhdp.replay_buffer.n_steps == 3  # both sample three-step returns
+    # One schedule, 0.001 decaying to 0 over the run: DDPG's rate, ADHDP's critic's and its actor's.
+    for progress, rate in ((1.0, 1e-3), (0.5, 5e-4), (0.0, 0.0)):
+        assert ddpg.lr_schedule(progress) == adhdp.lr_schedule(progress) == adhdp.actor_lr_schedule(progress)
+        assert adhdp.lr_schedule(progress) == pytest.approx(rate)
+
     assert ddpg.train_freq.frequency == adhdp.train_freq.frequency
     assert ddpg.action_noise._sigma.tolist() == [adhdp.exploration_std]
 

@@ -16,6 +16,9 @@ from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
 from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
 
 ACTOR_GRADIENTS = ("raw", "clipped", "straight_through")
+# The plain constructor's n-step return in replay mode: with one-step targets the cart-pole policy
+# balances and then loses it on most seeds (docs/adhdp.md, "The plain constructor").
+REPLAY_N_STEPS = 3
 
 
 class ADHDP(ThesisOffPolicyAlgorithm):
@@ -54,7 +57,8 @@ class ADHDP(ThesisOffPolicyAlgorithm):
 
     :param policy: the policy model to use (``"MlpPolicy"``)
     :param env: the environment to learn from (if registered in Gym, can be str)
-    :param learning_rate: the critic's learning rate α
+    :param learning_rate: the critic's learning rate α; by default ``"lin_0.001"``, 0.001 decaying
+        linearly to 0 over the run (presets: constant)
     :param actor_learning_rate: the actor's learning rate β (None: the same as α)
     :param online: thesis mode (one SGD update per step, no replay, no target network) or replay mode
     :param buffer_size: size of the replay buffer (replay mode)
@@ -69,6 +73,8 @@ class ADHDP(ThesisOffPolicyAlgorithm):
         (``"delayed"`` or ``DelayedActorUpdates()`` for the delayed version)
     :param actor_gradient: where ∂Q/∂a is taken: ``"raw"`` (at A(s), the thesis), ``"clipped"``
         or ``"straight_through"`` (see above)
+    :param n_steps: the critic's n-step return; None (the default): 3 in replay mode, 1 (the thesis's
+        one-step target, the only one it takes) in thesis mode. The presets give 1
     :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``tensorboard_log``, ``seed``, ...)
     """
 
@@ -85,14 +91,17 @@ class ADHDP(ThesisOffPolicyAlgorithm):
         self,
         policy: str | type[ADHDPPolicy],
         env: GymEnv | str,
-        learning_rate: float | str | Schedule = 1e-3,
+        learning_rate: float | str | Schedule = "lin_0.001",
         actor_gradient: str = "raw",
+        n_steps: int | None = None,
         _init_setup_model: bool = True,
         **kwargs: Any,
     ) -> None:
         if actor_gradient not in ACTOR_GRADIENTS:
             raise ValueError(f"actor_gradient={actor_gradient!r} is unknown: expected one of {ACTOR_GRADIENTS}")
-        super().__init__(policy, env, learning_rate, _init_setup_model=False, **kwargs)
+        if n_steps is None:  # three-step returns in replay mode; thesis mode is one-step only
+            n_steps = 1 if kwargs.get("online", False) else REPLAY_N_STEPS
+        super().__init__(policy, env, learning_rate, n_steps=n_steps, _init_setup_model=False, **kwargs)
         self.actor_gradient = actor_gradient
         if not self.online and self.replay_activation_fn is not None:
             self.policy_kwargs = {"activation_fn": self.replay_activation_fn, **self.policy_kwargs}

@@ -7,7 +7,7 @@ Each algorithm's ``presets`` class attribute completes these with its own learni
   step from that step's transition alone; no replay buffer, no target network; learning from
   the first step.
 - ``REPLAY_MODE``: SB3's usual off-policy machinery: a replay buffer, minibatches of 256, Adam,
-  Polyak-averaged target networks (τ = 0.005), 100 random steps first.
+  Polyak-averaged target networks (τ = 0.005), 100 random steps first, one-step targets.
 """
 
 from typing import Any
@@ -20,4 +20,5 @@ REPLAY_MODE: dict[str, Any] = {
     "batch_size": 256,
     "learning_starts": 100,
     "tau": 0.005,
+    "n_steps": 1,
 }

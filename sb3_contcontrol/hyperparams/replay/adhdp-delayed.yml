@@ -1,7 +1,8 @@
-# Replay mode (SB3's replay buffer, Adam, Polyak targets): ADHDP delayed (adhdp-delayed). Untuned defaults; rl-zoo3's format.
+# Replay mode (SB3's replay buffer, Adam, Polyak targets): ADHDP delayed (adhdp-delayed). Untuned defaults; rl-zoo3's format. Every entry pins one-step targets (n_steps: 1), the suite's setting.
 
 ThesisTracking-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000
@@ -15,6 +16,7 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000
@@ -28,6 +30,7 @@ ThesisTrackingObstacle-v0:
 
 ThesisCartPole-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000
@@ -43,6 +46,7 @@ ThesisCartPole-v0:
 
 Pendulum-v1:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000
@@ -56,6 +60,7 @@ Pendulum-v1:
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000

@@ -1,4 +1,4 @@
-# Replay mode (SB3's replay buffer, Adam, Polyak targets): ADHDP (adhdp; adhdp-delayed.yml is the delayed version). The tracking entry is tuned (marked), the others untuned defaults; rl-zoo3's format.
+# Replay mode (SB3's replay buffer, Adam, Polyak targets): ADHDP (adhdp; adhdp-delayed.yml is the delayed version). The tracking entry is tuned (marked), the others untuned defaults; rl-zoo3's format. Every entry pins one-step targets (n_steps: 1), the suite's setting.
 
 ThesisTracking-v0:
   # Tuned: study replay__adhdp__ThesisTracking-v0 (benchmarks/studies/replay/adhdp__ThesisTracking-v0.log),
@@ -7,6 +7,7 @@ ThesisTracking-v0:
   # (the top trial on seed 100 alone: 13); python -m benchmarks.tune --validate 2 --validation-seeds 101 102 103 --mode replay --algos adhdp --tasks ThesisTracking-v0
   # Command: python -m benchmarks.tune --mode replay --algos adhdp --tasks ThesisTracking-v0 --trials 16
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: lin_0.002165
   buffer_size: 100000
   batch_size: 256
@@ -21,6 +22,7 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -33,6 +35,7 @@ ThesisTrackingObstacle-v0:
 
 ThesisCartPole-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -47,6 +50,7 @@ ThesisCartPole-v0:
 
 Pendulum-v1:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -59,6 +63,7 @@ Pendulum-v1:
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
