@@ -5,7 +5,7 @@ import pytest
 import torch as th
 from helpers import feed, online_model, output_layer, replay_model, shift_parameters, snapshot, tensor
 
-from sb3_contcontrol import ADHDP
+from sb3_contcontrol import ADHDP, InterpolatingActors
 
 S = [0.1, -0.2, 0.3, 0.05]
 S_NEXT = [0.12, -0.1, 0.25, 0.0]
@@ -241,6 +241,8 @@ def test_plain_constructor_takes_three_step_returns_and_a_decaying_rate_the_pres
         assert preset.n_steps == 1 and not isinstance(preset.replay_buffer, NStepReplayBuffer), mode
         assert preset.lr_schedule(0.25) == preset.lr_schedule(1.0), mode
     assert ADHDP("MlpPolicy", "ThesisCartPole-v0", n_steps=1).n_steps == 1
+    # Interpolating Actors inherits ADHDP's constructor but not this default: its plain one is one-step.
+    assert InterpolatingActors("MlpPolicy", "ThesisCartPole-v0").n_steps == 1
 
 
 def test_n_steps_is_checked_at_construction():

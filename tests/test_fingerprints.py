@@ -83,7 +83,8 @@ EXTRAS: dict[str, tuple[str, dict[str, Any], bool]] = {
 
 # Replay mode's few: its own speed-ups (the actor step's graph without the critic's parameters,
 # Adam's foreach implementation, the training-mode flags) must not change its numbers either.
-REPLAY = {"online": False, "learning_starts": 100, "batch_size": 32, "tau": 0.005, "learning_rate": 1e-3}
+# One-step targets, as they were recorded (ADHDP's and IA's plain constructors take 3 in replay mode now).
+REPLAY = {"online": False, "learning_starts": 100, "batch_size": 32, "tau": 0.005, "learning_rate": 1e-3, "n_steps": 1}
 REPLAY_CASES: dict[str, tuple[str, dict[str, Any], bool]] = {
     "replay/wf": ("wf", REPLAY, False),
     # ADHDP's replay cases were recorded with tanh hidden units, replay mode's default then (ReLU now).

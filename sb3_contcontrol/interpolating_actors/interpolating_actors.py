@@ -42,6 +42,8 @@ class InterpolatingActors(ADHDP):
     :param online: thesis mode (one SGD update per step, no replay, no target network) or replay mode
     :param actor_rule: ``"gradient"`` (eq. 3.6) or the thesis's ``"normalized"`` (eq. 3.7)
     :param min_target: the floor of the unscaled targets f(y_j) + ∂Q/∂f(y_j) of eq. 3.7 (> 0), so they stay positive
+    :param n_steps: n-step returns in replay mode; 1, the thesis's one-step target, by default (unlike ADHDP's
+        plain constructor, whose 3 was chosen for ADHDP alone)
     :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``buffer_size``, ``batch_size``,
         ``tau``, ``gamma``, ``exploration``, ``actor_update_probability``, ``tensorboard_log``, ``seed``, ...)
     """
@@ -61,6 +63,7 @@ class InterpolatingActors(ADHDP):
         online: bool = False,
         actor_rule: str = "gradient",
         min_target: float = 1e-6,
+        n_steps: int = 1,
         **kwargs: Any,
     ) -> None:
         if kwargs.get("actor_gradient", "raw") != "raw":
@@ -71,7 +74,15 @@ class InterpolatingActors(ADHDP):
             raise ValueError(f"min_target={min_target!r} is out of range: expected a number > 0")
         self.actor_rule = actor_rule
         self.min_target = float(min_target)
-        super().__init__(policy, env, learning_rate, actor_learning_rate=actor_learning_rate, online=online, **kwargs)
+        super().__init__(
+            policy,
+            env,
+            learning_rate,
+            actor_learning_rate=actor_learning_rate,
+            online=online,
+            n_steps=n_steps,
+            **kwargs,
+        )
 
     def _scaled_targets(self, observations: th.Tensor, f_y: th.Tensor) -> th.Tensor:
         """target_scaled_j = target_j / Σ_k target_k, target_j = f(y_j) + ∂Q(s, A(s))/∂f(y_j) (eq. 3.7)."""
