@@ -161,14 +161,17 @@ def test_variance_count_is_taken_from_the_updated_variance():
 
 
 @pytest.mark.parametrize("done", [True, False])
-def test_replay_mode_target_uses_the_target_network_and_stops_at_terminals(done):
-    model = replay_model(CAI, [(S, A, 0.2, S_NEXT, done)], tau=0.005)
+def test_replay_mode_target_uses_the_target_network_the_samples_discount_and_stops_at_terminals(done):
+    model = replay_model(CAI, [(S, A, 0.2, S_NEXT, done)], tau=0.005, n_steps=3)
+    # An n-step sample carries its own discount, γ^k for the k rewards it summed: the target must use it.
+    sample = model._sample_replay
+    model._sample_replay = lambda batch_size: sample(batch_size)._replace(discounts=th.full((batch_size, 1), 0.5))
     shift_parameters(model.critic_target, 0.3)  # the target network now differs from the online critic
     with th.no_grad():
         next_value = float(model.critic_target(tensor(S_NEXT)))
         online_next = float(model.critic(tensor(S_NEXT)))
     assert abs(next_value - online_next) > 0.1
-    target = 0.2 + (0.0 if done else model.gamma * next_value)
+    target = 0.2 + (0.0 if done else 0.5 * next_value)
     critic_before = snapshot(model.critic)
     model.train(gradient_steps=1, batch_size=4)
     value = critic_before(tensor(S))

@@ -4,7 +4,7 @@ the interpolation's shape, the greedy action and the thesis-mode update."""
 import numpy as np
 import pytest
 import torch as th
-from helpers import feed, online_model, snapshot, tensor
+from helpers import feed, online_model, replay_model, shift_parameters, snapshot, tensor
 
 from sb3_contcontrol import WireFitting
 from sb3_contcontrol.wire_fitting import wire_interpolation
@@ -189,3 +189,25 @@ def test_thesis_mode_target_network_bootstraps_and_follows_by_polyak():
         th.testing.assert_close(new_target, 0.9 * old_target + 0.1 * new)
     plain = online_model(WireFitting)
     assert plain.q_net_target is None  # the thesis: no target network
+
+
+@pytest.mark.parametrize("done", [True, False])
+def test_replay_mode_target_uses_the_target_network_the_samples_discount_and_stops_at_terminals(done):
+    model = replay_model(WireFitting, [(S, A, 0.3, S_NEXT, done)], tau=0.005, n_steps=3)
+    assert model.q_net_target is not None
+    # An n-step sample carries its own discount, γ^k for the k rewards it summed: the target must use it.
+    sample = model._sample_replay
+    model._sample_replay = lambda batch_size: sample(batch_size)._replace(discounts=th.full((batch_size, 1), 0.5))
+    shift_parameters(model.q_net_target, 0.3)  # the target network now differs from the online one
+    with th.no_grad():
+        best_next = float(model.q_net_target(tensor(S_NEXT))[1].max())
+        online_best_next = float(model.q_net(tensor(S_NEXT))[1].max())
+    assert abs(best_next - online_best_next) > 0.05
+    target = 0.3 + (0.0 if done else 0.5 * best_next)
+    before = snapshot(model.q_net)
+    model.train(gradient_steps=1, batch_size=4)
+    q_before = before.q_value(tensor(S), tensor(A))
+    grads = th.autograd.grad(q_before, list(before.parameters()))
+    # SGD on ½ mean (target - Q(s, a))² over four copies of one transition: θ + α (target - Q(s, a)) ∂Q/∂θ.
+    for old, grad, new in zip(before.parameters(), grads, model.q_net.parameters(), strict=True):
+        th.testing.assert_close(new, old + 0.05 * (target - float(q_before.detach())) * grad)
