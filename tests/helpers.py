@@ -67,6 +67,15 @@ def replay_model(algorithm, transitions, learning_rate=0.05, **kwargs):
     return model
 
 
+def discount_samples(model, discount):
+    """Make every minibatch of ``model`` carry ``discount`` as its samples' own discount (what an n-step
+    sample holds: γ^k for the k rewards it summed), so a test can tell it from ``model.gamma``."""
+    sample = model._sample_replay
+    model._sample_replay = lambda batch_size: sample(batch_size)._replace(
+        discounts=th.full((batch_size, 1), float(discount))
+    )
+
+
 def shift_parameters(module, amount):
     """Add N(0, amount²) noise to every parameter of ``module`` (to make a target network differ from its source)."""
     generator = th.Generator().manual_seed(7)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 import torch as th
-from helpers import feed, online_model, output_layer, replay_model, shift_parameters, snapshot, tensor
+from helpers import discount_samples, feed, online_model, output_layer, replay_model, shift_parameters, snapshot, tensor
 
 from sb3_contcontrol import ADHDP, InterpolatingActors
 
@@ -212,9 +212,7 @@ def test_n_step_returns_bootstrap_with_the_buffers_discount():
 
     model = replay_model(ADHDP, [(S, A, 0.2, S_NEXT, False)], actor_update_probability=0.0, n_steps=3)
     assert isinstance(model.replay_buffer, NStepReplayBuffer) and model.replay_buffer.n_steps == 3
-    sample = model._sample_replay
-    # An n-step sample carries its own discount, γ^k for the k rewards it summed: the target must use it.
-    model._sample_replay = lambda batch_size: sample(batch_size)._replace(discounts=th.full((batch_size, 1), 0.5))
+    discount_samples(model, 0.5)  # an n-step sample's own discount: the target must use it, not γ
     shift_parameters(model.critic_target, 0.3)
     with th.no_grad():
         next_q = float(model.critic_target(tensor(S_NEXT), model.actor_target(tensor(S_NEXT)).clamp(-1, 1)))

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 import torch as th
-from helpers import feed, online_model, parameters, replay_model, shift_parameters, snapshot, tensor
+from helpers import discount_samples, feed, online_model, parameters, replay_model, shift_parameters, snapshot, tensor
 from stable_baselines3.common.logger import configure
 
 from sb3_contcontrol import CAI
@@ -163,9 +163,7 @@ def test_variance_count_is_taken_from_the_updated_variance():
 @pytest.mark.parametrize("done", [True, False])
 def test_replay_mode_target_uses_the_target_network_the_samples_discount_and_stops_at_terminals(done):
     model = replay_model(CAI, [(S, A, 0.2, S_NEXT, done)], tau=0.005, n_steps=3)
-    # An n-step sample carries its own discount, γ^k for the k rewards it summed: the target must use it.
-    sample = model._sample_replay
-    model._sample_replay = lambda batch_size: sample(batch_size)._replace(discounts=th.full((batch_size, 1), 0.5))
+    discount_samples(model, 0.5)  # an n-step sample's own discount: the target must use it, not γ
     shift_parameters(model.critic_target, 0.3)  # the target network now differs from the online critic
     with th.no_grad():
         next_value = float(model.critic_target(tensor(S_NEXT)))

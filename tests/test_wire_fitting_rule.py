@@ -4,7 +4,7 @@ the interpolation's shape, the greedy action and the thesis-mode update."""
 import numpy as np
 import pytest
 import torch as th
-from helpers import feed, online_model, replay_model, shift_parameters, snapshot, tensor
+from helpers import discount_samples, feed, online_model, replay_model, shift_parameters, snapshot, tensor
 
 from sb3_contcontrol import WireFitting
 from sb3_contcontrol.wire_fitting import wire_interpolation
@@ -195,9 +195,7 @@ def test_thesis_mode_target_network_bootstraps_and_follows_by_polyak():
 def test_replay_mode_target_uses_the_target_network_the_samples_discount_and_stops_at_terminals(done):
     model = replay_model(WireFitting, [(S, A, 0.3, S_NEXT, done)], tau=0.005, n_steps=3)
     assert model.q_net_target is not None
-    # An n-step sample carries its own discount, γ^k for the k rewards it summed: the target must use it.
-    sample = model._sample_replay
-    model._sample_replay = lambda batch_size: sample(batch_size)._replace(discounts=th.full((batch_size, 1), 0.5))
+    discount_samples(model, 0.5)  # an n-step sample's own discount: the target must use it, not γ
     shift_parameters(model.q_net_target, 0.3)  # the target network now differs from the online one
     with th.no_grad():
         best_next = float(model.q_net_target(tensor(S_NEXT))[1].max())
