@@ -5,7 +5,7 @@ import pytest
 import torch as th
 from helpers import discount_samples, feed, online_model, output_layer, replay_model, shift_parameters, snapshot, tensor
 
-from sb3_contcontrol import ADHDP, InterpolatingActors
+from sb3_contcontrol import ADHDP, CAI, InterpolatingActors
 
 S = [0.1, -0.2, 0.3, 0.05]
 S_NEXT = [0.12, -0.1, 0.25, 0.0]
@@ -76,8 +76,6 @@ def test_terminal_state_is_not_bootstrapped_but_truncation_is():
 
 
 def test_cai_uses_the_same_terminal_handling():
-    from sb3_contcontrol import CAI
-
     model = online_model(CAI)
     store(model, {"TimeLimit.truncated": True})
     assert model._online_transition[4][0] == 0.0  # truncated: bootstrap
@@ -224,21 +222,22 @@ def test_n_step_returns_bootstrap_with_the_buffers_discount():
     critic_step(model, critic_before, td_error, 0.05)
 
 
-def test_plain_constructor_takes_three_step_returns_and_a_decaying_rate_the_presets_neither():
+@pytest.mark.parametrize("algorithm", [ADHDP, CAI])
+def test_plain_constructor_takes_three_step_returns_and_a_decaying_rate_the_presets_neither(algorithm):
     from stable_baselines3.common.buffers import NStepReplayBuffer
 
-    plain = ADHDP("MlpPolicy", "ThesisCartPole-v0")
+    plain = algorithm("MlpPolicy", "ThesisCartPole-v0")
     assert plain.n_steps == 3 and isinstance(plain.replay_buffer, NStepReplayBuffer)
     assert plain.replay_buffer.n_steps == 3 and plain.replay_buffer.gamma == plain.gamma
     assert [plain.lr_schedule(p) for p in (1.0, 0.25)] == pytest.approx([1e-3, 2.5e-4])
     assert plain.actor_lr_schedule(0.25) == pytest.approx(2.5e-4)
-    online = ADHDP("MlpPolicy", "ThesisCartPole-v0", online=True)  # thesis mode: one-step, no error
+    online = algorithm("MlpPolicy", "ThesisCartPole-v0", online=True)  # thesis mode: one-step, no error
     assert online.n_steps == 1
     for mode in ("thesis", "replay"):
-        preset = ADHDP("MlpPolicy", "ThesisCartPole-v0", **ADHDP.presets[mode])
+        preset = algorithm("MlpPolicy", "ThesisCartPole-v0", **algorithm.presets[mode])
         assert preset.n_steps == 1 and not isinstance(preset.replay_buffer, NStepReplayBuffer), mode
         assert preset.lr_schedule(0.25) == preset.lr_schedule(1.0), mode
-    assert ADHDP("MlpPolicy", "ThesisCartPole-v0", n_steps=1).n_steps == 1
+    assert algorithm("MlpPolicy", "ThesisCartPole-v0", n_steps=1).n_steps == 1
     # Interpolating Actors inherits ADHDP's constructor but not this default: its plain one is one-step.
     assert InterpolatingActors("MlpPolicy", "ThesisCartPole-v0").n_steps == 1
 

@@ -69,3 +69,18 @@ def test_save_load_is_exact(tmp_path, algorithm, mode, kwargs):
     else:
         assert loaded.actor is loaded.policy.actor and loaded.critic is loaded.policy.critic
     loaded.learn(50, reset_num_timesteps=False)
+
+
+@pytest.mark.parametrize("algorithm", [ADHDP, CAI])
+def test_a_plain_n_step_model_loads_with_its_n_step_buffer_and_no_warning(tmp_path, algorithm):
+    import warnings
+
+    from stable_baselines3.common.buffers import NStepReplayBuffer
+
+    model = algorithm("MlpPolicy", "ThesisTracking-v0", buffer_size=100, seed=0)  # replay mode: 3-step returns
+    model.save(tmp_path / "model.zip")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # SB3 warns that n_steps is ignored when the saved buffer class is given
+        loaded = algorithm.load(tmp_path / "model.zip")
+    assert isinstance(loaded.replay_buffer, NStepReplayBuffer)
+    assert loaded.n_steps == loaded.replay_buffer.n_steps == 3 and loaded.replay_buffer.gamma == loaded.gamma

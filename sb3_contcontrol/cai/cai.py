@@ -12,7 +12,7 @@ from torch.nn import functional as F
 
 from sb3_contcontrol.cai.policies import CAIPolicy, MlpPolicy
 from sb3_contcontrol.common.closed_form import mse_loss_backward, set_gradients
-from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
+from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm, plain_n_steps
 from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
 
 IMPROVE_TOWARD = ("executed", "sampled")
@@ -46,7 +46,8 @@ class CAI(ThesisOffPolicyAlgorithm):
 
     :param policy: the policy model to use (``"MlpPolicy"``)
     :param env: the environment to learn from (if registered in Gym, can be str)
-    :param learning_rate: the critic's learning rate α
+    :param learning_rate: the critic's learning rate α; by default ``"lin_0.001"``, 0.001 decaying
+        linearly to 0 over the run (presets: constant)
     :param actor_learning_rate: the actor's learning rate β (None: the same as α)
     :param online: thesis mode (one SGD update per step, no replay, no target network) or replay mode
     :param variance: CACLA+Var: repeat (or weight) actor updates by ⌈δ / √var⌉
@@ -61,6 +62,8 @@ class CAI(ThesisOffPolicyAlgorithm):
     :param gamma: the discount factor
     :param train_freq: update the model every ``train_freq`` steps (replay mode)
     :param gradient_steps: gradient steps after each rollout (replay mode)
+    :param n_steps: the critic's n-step return; None (the default): 3 in replay mode, 1 (the thesis's
+        one-step target, the only one it takes) in thesis mode. The presets give 1
     :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``exploration``,
         ``exploration_std``, ``actor_update_probability``, ``tensorboard_log``, ``seed``, ...)
     """
@@ -76,10 +79,11 @@ class CAI(ThesisOffPolicyAlgorithm):
         self,
         policy: str | type[CAIPolicy],
         env: GymEnv | str,
-        learning_rate: float | Schedule = 1e-3,
+        learning_rate: float | str | Schedule = "lin_0.001",
         variance: bool = False,
         variance_rate: float = 0.001,
         improve_toward: str = "executed",
+        n_steps: int | None = None,
         _init_setup_model: bool = True,
         **kwargs: Any,
     ) -> None:
@@ -88,7 +92,8 @@ class CAI(ThesisOffPolicyAlgorithm):
         if improve_toward not in IMPROVE_TOWARD:
             raise ValueError(f"improve_toward={improve_toward!r} is unknown: expected one of {IMPROVE_TOWARD}")
         # The variance state must exist before the model is set up, so setup waits until it does.
-        super().__init__(policy, env, learning_rate, _init_setup_model=False, **kwargs)
+        n_steps = plain_n_steps(n_steps, kwargs.get("online", False))
+        super().__init__(policy, env, learning_rate, n_steps=n_steps, _init_setup_model=False, **kwargs)
         self.variance = variance
         self.variance_rate = float(variance_rate)
         self.td_error_variance = 1.0

@@ -2,12 +2,13 @@
 exploration, delayed actor updates and online ("thesis mode") learning."""
 
 import math
+import warnings
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 import torch as th
 from gymnasium import spaces
-from stable_baselines3.common.buffers import ReplayBuffer
+from stable_baselines3.common.buffers import NStepReplayBuffer, ReplayBuffer
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
@@ -27,6 +28,10 @@ from sb3_contcontrol.common.policies import ActorCriticPolicy
 from sb3_contcontrol.common.schedules import DelayedActorUpdates, ExponentialSchedule
 
 EXPLORATIONS = ("gaussian", "epsilon_greedy")
+# The n-step return of ADHDP's and CAI's plain constructors in replay mode, each measured on the cart
+# pole: with one-step targets their policies balance and then lose it on many seeds (docs/adhdp.md
+# and docs/cai.md, "The plain constructor"). The presets, the thesis and thesis mode take 1.
+REPLAY_N_STEPS = 3
 EXPLORATION_CENTERS = ("clipped", "raw")
 
 SelfThesisAlgorithm = TypeVar("SelfThesisAlgorithm", bound="ThesisOffPolicyAlgorithm")
@@ -84,6 +89,14 @@ def parse_actor_update_probability(value: float | str | Schedule) -> float | Sch
             "expected a probability in [0, 1], a schedule or 'delayed'"
         )
     return value
+
+
+def plain_n_steps(n_steps: int | None, online: bool) -> int:
+    """``n_steps`` as given, or for None (ADHDP's and CAI's default) 1 in thesis mode, the thesis's
+    one-step target and the only one it takes, and :data:`REPLAY_N_STEPS` in replay mode."""
+    if n_steps is None:
+        return 1 if online else REPLAY_N_STEPS
+    return n_steps
 
 
 class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
@@ -268,7 +281,13 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             self._setup_model()
 
     def _setup_model(self) -> None:
-        super()._setup_model()
+        with warnings.catch_warnings():
+            saved_n = self.replay_buffer_kwargs.get("n_steps")
+            if self.replay_buffer_class is NStepReplayBuffer and saved_n == self.n_steps:
+                # A loaded n-step model: SB3 warns that n_steps is ignored for a given buffer class, but the
+                # saved buffer keywords set the same n, so the warning would be wrong.
+                warnings.filterwarnings("ignore", message=r"`n_steps=\d+` is ignored", category=UserWarning)
+            super()._setup_model()
         self._create_aliases()
         self.actor_lr_schedule = (
             self.lr_schedule if self.actor_learning_rate is None else FloatSchedule(self.actor_learning_rate)

@@ -1,8 +1,9 @@
-# Replay mode (SB3's replay buffer, Adam, Polyak targets): CACLA+Var (cai-var). Untuned defaults; rl-zoo3's format.
+# Replay mode (SB3's replay buffer, Adam, Polyak targets): CACLA+Var (cai-var). Untuned defaults; rl-zoo3's format. Every entry pins one-step targets (n_steps: 1), the suite's setting.
 
 ThesisTracking-v0:
   policy: MlpPolicy
   variance: true  # CACLA+Var
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -16,6 +17,7 @@ ThesisTracking-v0:
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
   variance: true  # CACLA+Var
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -29,6 +31,7 @@ ThesisTrackingObstacle-v0:
 ThesisCartPole-v0:
   policy: MlpPolicy
   variance: true  # CACLA+Var
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -44,6 +47,7 @@ ThesisCartPole-v0:
 Pendulum-v1:
   policy: MlpPolicy
   variance: true  # CACLA+Var
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -57,6 +61,7 @@ Pendulum-v1:
 MountainCarContinuous-v0:
   policy: MlpPolicy
   variance: true  # CACLA+Var
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64

@@ -1,4 +1,4 @@
-# Replay mode (SB3's replay buffer, Adam, Polyak targets): Critic Actor Improvement (cai; cai-var.yml is CACLA+Var). The tracking entry is tuned (marked), the others untuned defaults; rl-zoo3's format.
+# Replay mode (SB3's replay buffer, Adam, Polyak targets): Critic Actor Improvement (cai; cai-var.yml is CACLA+Var). The tracking entry is tuned (marked), the others untuned defaults; rl-zoo3's format. Every entry pins one-step targets (n_steps: 1), the suite's setting.
 
 ThesisTracking-v0:
   # Tuned: study replay__cai__ThesisTracking-v0 (benchmarks/studies/replay/cai__ThesisTracking-v0.log),
@@ -7,6 +7,7 @@ ThesisTracking-v0:
   # (the top trial on seed 100 alone: 15); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode replay --algos cai --tasks ThesisTracking-v0
   # Command: python -m benchmarks.tune --mode replay --algos cai --tasks ThesisTracking-v0 --trials 16
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: lin_0.002179
   buffer_size: 100000
   batch_size: 128
@@ -22,6 +23,7 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -34,6 +36,7 @@ ThesisTrackingObstacle-v0:
 
 ThesisCartPole-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -48,6 +51,7 @@ ThesisCartPole-v0:
 
 Pendulum-v1:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -60,6 +64,7 @@ Pendulum-v1:
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
