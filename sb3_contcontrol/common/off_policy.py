@@ -28,11 +28,12 @@ from sb3_contcontrol.common.policies import ActorCriticPolicy
 from sb3_contcontrol.common.schedules import DelayedActorUpdates, ExponentialSchedule
 
 EXPLORATIONS = ("gaussian", "epsilon_greedy")
-# The n-step return of ADHDP's and CAI's plain constructors in replay mode, each measured on the cart
-# pole: with one-step targets their policies balance and then lose it on many seeds (docs/adhdp.md
-# and docs/cai.md, "The plain constructor"). The presets, the thesis and thesis mode take 1.
-REPLAY_N_STEPS = 3
 EXPLORATION_CENTERS = ("clipped", "raw")
+# The n-step return of ADHDP's and CAI's plain constructors in replay mode, each chosen on the cart
+# pole's tuning seeds: with one-step targets (and a constant rate) ADHDP's policies balanced and then
+# lost it, CAI's balanced on 3 of the 10 evaluation seeds (docs/benchmarks.md, "The plain
+# constructor"). The presets, the shipped files and thesis mode take 1, the thesis's one-step target.
+REPLAY_N_STEPS = 3
 
 SelfThesisAlgorithm = TypeVar("SelfThesisAlgorithm", bound="ThesisOffPolicyAlgorithm")
 
