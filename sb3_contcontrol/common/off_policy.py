@@ -31,7 +31,7 @@ EXPLORATIONS = ("gaussian", "epsilon_greedy")
 EXPLORATION_CENTERS = ("clipped", "raw")
 # The n-step return of ADHDP's and CAI's plain constructors in replay mode, each chosen on the cart
 # pole's tuning seeds: with one-step targets (and a constant rate) ADHDP's policies balanced and then
-# lost it, CAI's balanced on 3 of the 10 evaluation seeds (docs/benchmarks.md, "The plain
+# lost it, CAI's balanced 1000 steps on 2 of the 10 evaluation seeds (docs/benchmarks.md, "The plain
 # constructor"). The presets, the shipped files and thesis mode take 1, the thesis's one-step target.
 REPLAY_N_STEPS = 3
 
