@@ -5,7 +5,7 @@ import pytest
 import torch as th
 from helpers import discount_samples, feed, online_model, output_layer, replay_model, shift_parameters, snapshot, tensor
 
-from sb3_contcontrol import ADHDP, CAI, InterpolatingActors
+from sb3_contcontrol import ADHDP, CAI
 
 S = [0.1, -0.2, 0.3, 0.05]
 S_NEXT = [0.12, -0.1, 0.25, 0.0]
@@ -220,26 +220,6 @@ def test_n_step_returns_bootstrap_with_the_buffers_discount():
     td_error = target - q(model, S, A)
     model.train(gradient_steps=1, batch_size=1)
     critic_step(model, critic_before, td_error, 0.05)
-
-
-@pytest.mark.parametrize("algorithm", [ADHDP, CAI])
-def test_plain_constructor_takes_three_step_returns_and_a_decaying_rate_the_presets_neither(algorithm):
-    from stable_baselines3.common.buffers import NStepReplayBuffer
-
-    plain = algorithm("MlpPolicy", "ThesisCartPole-v0")
-    assert plain.n_steps == 3 and isinstance(plain.replay_buffer, NStepReplayBuffer)
-    assert plain.replay_buffer.n_steps == 3 and plain.replay_buffer.gamma == plain.gamma
-    assert [plain.lr_schedule(p) for p in (1.0, 0.25)] == pytest.approx([1e-3, 2.5e-4])
-    assert plain.actor_lr_schedule(0.25) == pytest.approx(2.5e-4)
-    online = algorithm("MlpPolicy", "ThesisCartPole-v0", online=True)  # thesis mode: one-step, no error
-    assert online.n_steps == 1
-    for mode in ("thesis", "replay"):
-        preset = algorithm("MlpPolicy", "ThesisCartPole-v0", **algorithm.presets[mode])
-        assert preset.n_steps == 1 and not isinstance(preset.replay_buffer, NStepReplayBuffer), mode
-        assert preset.lr_schedule(0.25) == preset.lr_schedule(1.0), mode
-    assert algorithm("MlpPolicy", "ThesisCartPole-v0", n_steps=1).n_steps == 1
-    # Interpolating Actors inherits ADHDP's constructor but not this default: its plain one is one-step.
-    assert InterpolatingActors("MlpPolicy", "ThesisCartPole-v0").n_steps == 1
 
 
 def test_n_steps_is_checked_at_construction():

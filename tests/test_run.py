@@ -132,3 +132,23 @@ def test_plain_constructor_is_replay_mode(algorithm):
     assert any(name.endswith("_target") for name, _ in model.policy.named_children())
     optimizers = [module.optimizer for module in model.policy.children() if hasattr(module, "optimizer")]
     assert optimizers and all(isinstance(optimizer, th.optim.Adam) for optimizer in optimizers)
+
+
+@pytest.mark.parametrize("algorithm", [ADHDP, CAI])
+def test_plain_constructor_takes_three_step_returns_and_a_decaying_rate_the_presets_neither(algorithm):
+    from stable_baselines3.common.buffers import NStepReplayBuffer
+
+    plain = algorithm("MlpPolicy", "ThesisCartPole-v0")
+    assert plain.n_steps == 3 and isinstance(plain.replay_buffer, NStepReplayBuffer)
+    assert plain.replay_buffer.n_steps == 3 and plain.replay_buffer.gamma == plain.gamma
+    assert [plain.lr_schedule(p) for p in (1.0, 0.25)] == pytest.approx([1e-3, 2.5e-4])
+    assert plain.actor_lr_schedule(0.25) == pytest.approx(2.5e-4)
+    online = algorithm("MlpPolicy", "ThesisCartPole-v0", online=True)  # thesis mode: one-step, no error
+    assert online.n_steps == 1
+    for mode in ("thesis", "replay"):
+        preset = algorithm("MlpPolicy", "ThesisCartPole-v0", **algorithm.presets[mode])
+        assert preset.n_steps == 1 and not isinstance(preset.replay_buffer, NStepReplayBuffer), mode
+        assert preset.lr_schedule(0.25) == preset.lr_schedule(1.0), mode
+    assert algorithm("MlpPolicy", "ThesisCartPole-v0", n_steps=1).n_steps == 1
+    # Interpolating Actors inherits ADHDP's constructor but not this default: its plain one is one-step.
+    assert InterpolatingActors("MlpPolicy", "ThesisCartPole-v0").n_steps == 1
