@@ -35,7 +35,7 @@ method won and whether the thesis's headline (CAI best) held.
 import argparse
 import inspect
 import json
-from collections import defaultdict
+from collections import Counter, defaultdict
 from pathlib import Path
 from typing import Any
 
@@ -403,6 +403,19 @@ def claim_rows(matrices: dict[str, np.ndarray]) -> list[tuple[str, str, tuple[fl
     return rows
 
 
+def _runs_text(runs: dict[str, int]) -> str:
+    """How many runs per task the aggregate view takes of each label, the most common count first."""
+    counts = Counter(runs.values())
+    common = max(counts, key=lambda n: (counts[n], n))
+    text = f"{common} runs per task and method (the first seeds)"
+    others = sorted((n for n in counts if n != common), reverse=True)
+    if others:
+        text += ", except " + "; ".join(
+            f"{n} for {', '.join(sorted(label for label in runs if runs[label] == n))}" for n in others
+        )
+    return text
+
+
 def across_tasks(
     runs: list[dict[str, Any]], references: dict[str, dict[str, float]], figures: Path | None
 ) -> list[str]:
@@ -416,19 +429,19 @@ def across_tasks(
         "",
         f"Final scores normalised per task between the random policy (0) and the reference controller (1: "
         f"greedy pursuit on the tracking tasks, the LQR controller on the cart pole) on {', '.join(tasks)}; "
-        f"{per_task} runs per task and method (the first seeds), a diverged run counting as 0. IQM: the mean of "
+        f"{_runs_text(per_task)}, a diverged run counting as 0. IQM: the mean of "
         f"the middle half of all runs x tasks; median: of the tasks' mean scores (rliable's definition). "
         f"Intervals: 95% stratified bootstrap over runs within tasks "
         f"(rliable, {statistics.REPS} replications).",
         "",
-        "| method | IQM [interval] | median [interval] | mean [interval] | mean ± std |",
-        "|---|---|---|---|---|",
+        "| method | runs per task | IQM [interval] | median [interval] | mean [interval] | mean ± std |",
+        "|---|---|---|---|---|---|",
     ]
     for label in sorted(estimates, key=lambda label: -estimates[label]["iqm"][0]):
         e = estimates[label]
         spread = f"{matrices[label].mean():.3f} ± {matrices[label].std(ddof=1) if matrices[label].size > 1 else 0:.3f}"
-        row = f"| {label} | {_interval_text(e['iqm'])} | {_interval_text(e['median'])} | {_interval_text(e['mean'])} |"
-        lines.append(row + f" {spread} |")
+        intervals = " | ".join(_interval_text(e[name]) for name in ("iqm", "median", "mean"))
+        lines.append(f"| {label} | {per_task[label]} | {intervals} | {spread} |")
     if figures is not None:
         draw.aggregate(estimates, figures / "figures" / "aggregate.png")
         draw.profiles(matrices, figures / "figures" / "profiles.png")
@@ -453,11 +466,13 @@ def across_tasks(
             "",
         ]
     lines += [
-        "| claim | comparison | P(X > Y) [interval] | verdict |",
-        "|---|---|---|---|",
+        "| claim | comparison | runs per task (X, Y) | P(X > Y) [interval] | verdict |",
+        "|---|---|---|---|---|",
     ]
     for claim, comparison, probability, verdict_text in rows:
-        lines.append(f"| {claim} | {comparison} | {_interval_text(probability)} | {verdict_text} |")
+        x, y = comparison.split(" > ")
+        runs = f"{per_task[x]}, {per_task[y]}"
+        lines.append(f"| {claim} | {comparison} | {runs} | {_interval_text(probability)} | {verdict_text} |")
     lines.append("")
     return lines
 

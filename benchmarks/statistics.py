@@ -74,15 +74,17 @@ def normalize(score: float, references: dict[str, float]) -> float:
 
 def score_matrices(
     finals: dict[str, dict[str, list[float | None]]], references: dict[str, dict[str, float]]
-) -> tuple[dict[str, np.ndarray], list[str], int]:
+) -> tuple[dict[str, np.ndarray], list[str], dict[str, int]]:
     """Normalised final scores as rliable takes them: {label: runs x tasks}.
 
     ``finals[label][task]`` lists the label's final scores by seed (None for a diverged run, which
     counts as the random policy's score: 0). Only labels with runs on every task that has both
-    references (random and a controller) enter, each with the same number of runs per task (the
-    fewest any label has; the first seeds), so that every bootstrap is stratified over the same tasks.
+    references (random and a controller) enter, so that every bootstrap is stratified over the same
+    tasks. Each label keeps as many runs per task as it has on its sparsest task (its first seeds):
+    the labels need not agree, since rliable resamples each label, and each side of a probability of
+    improvement, on its own; a 10-seed row is not cut to a 3-seed row's length.
 
-    :return: the matrices, the tasks (columns) and the runs per task
+    :return: the matrices, the tasks (columns) and each label's runs per task
     """
 
     def normalisable(task: str) -> bool:
@@ -91,14 +93,12 @@ def score_matrices(
 
     tasks = sorted({task for per_task in finals.values() for task in per_task if normalisable(task)})
     labels = [label for label, per_task in finals.items() if tasks and all(task in per_task for task in tasks)]
-    if not labels:
-        return {}, tasks, 0
-    runs = min(len(finals[label][task]) for label in labels for task in tasks)
+    runs = {label: min(len(finals[label][task]) for task in tasks) for label in labels}
     matrices = {}
     for label in labels:
         columns = []
         for task in tasks:
-            scores = finals[label][task][:runs]
+            scores = finals[label][task][: runs[label]]
             columns.append([0.0 if s is None else normalize(s, references[task]) for s in scores])
         matrices[label] = np.array(columns, dtype=float).T
     return matrices, tasks, runs

@@ -29,14 +29,19 @@ def test_normalised_scores_run_from_random_to_the_reference_controller():
 
 def test_score_matrices_count_a_diverged_run_as_random_and_keep_only_labels_on_every_task():
     finals = {
-        "CAI": {"ThesisCartPole-v0": [1000.0, None, 500.0], "ThesisTracking-v0": [-1.0, -3.0, -5.0]},
+        "CAI": {"ThesisCartPole-v0": [1000.0, None, 500.0], "ThesisTracking-v0": [-1.0, -3.0, -5.0, -2.0]},
         "WF": {"ThesisCartPole-v0": [0.0, 250.0], "ThesisTracking-v0": [-5.0, -4.0]},
         "TD3": {"ThesisCartPole-v0": [1000.0]},  # no tracking run: left out of the aggregate
     }
     matrices, tasks, runs = statistics.score_matrices(finals, REFERENCES)
-    assert tasks == ["ThesisCartPole-v0", "ThesisTracking-v0"] and runs == 2 and set(matrices) == {"CAI", "WF"}
-    np.testing.assert_allclose(matrices["CAI"], [[1.0, 1.0], [0.0, 0.5]])  # runs x tasks, first 2 seeds
+    assert tasks == ["ThesisCartPole-v0", "ThesisTracking-v0"] and set(matrices) == {"CAI", "WF"}
+    # Each label keeps the runs of its sparsest task: CAI's 3 are not cut to WF's 2.
+    assert runs == {"CAI": 3, "WF": 2}
+    np.testing.assert_allclose(matrices["CAI"], [[1.0, 1.0], [0.0, 0.5], [0.5, 0.0]])  # runs x tasks
     np.testing.assert_allclose(matrices["WF"], [[0.0, 0.0], [0.25, 0.25]])
+    # rliable takes the two sides of a probability of improvement at their own lengths.
+    assert 0.0 <= statistics.probability_of_improvement(matrices["CAI"], matrices["WF"])[0] <= 1.0
+    assert report._runs_text(runs) == "3 runs per task and method (the first seeds), except 2 for WF"
 
 
 def test_aggregate_iqm_trims_a_quarter_at_each_end():
@@ -97,8 +102,9 @@ def test_report_gives_the_aggregate_the_claims_and_who_reaches_the_level_first_i
 
     assert "## All tasks together" in text and "3 runs per task" in text
     # CAI: 0.9 on the cart pole and (−1.5 + 5) / 4 = 0.875 on tracking: IQM of 0.9 x3, 0.875 x3.
-    assert "| CAI gaussian thesis | 0.887 [" in text
-    assert "| CAI best of the four | CAI gaussian thesis > WF gaussian thesis | 1.000 [1.000, 1.000] | holds |" in text
+    assert "| CAI gaussian thesis | 3 | 0.887 [" in text
+    claim = "| CAI best of the four | CAI gaussian thesis > WF gaussian thesis | 3, 3 | 1.000 [1.000, 1.000] | holds |"
+    assert claim in text
     # The exploration claim says that its epsilon-greedy rows run the Gaussian-tuned files.
     assert "| Gaussian exploration better than ε-greedy | WF gaussian thesis > WF epsilon_greedy thesis |" in text
     assert "compares a tuned Gaussian setting with an untuned ε-greedy one" in text
