@@ -1,4 +1,4 @@
-# Replay mode (SB3's replay buffer, Adam, Polyak targets): Critic Actor Improvement (cai; cai-var.yml is CACLA+Var). The tracking entry is tuned (marked), the others untuned defaults; rl-zoo3's format. Every entry pins one-step targets (n_steps: 1), the suite's setting.
+# Replay mode (SB3's replay buffer, Adam, Polyak targets): Critic Actor Improvement (cai; cai-var.yml is CACLA+Var). The tracking and obstacle entries are tuned (marked), the others untuned defaults; rl-zoo3's format. Every entry pins one-step targets (n_steps: 1), the suite's setting.
 
 ThesisTracking-v0:
   # Tuned: study replay__cai__ThesisTracking-v0 (benchmarks/studies/replay/cai__ThesisTracking-v0.log),
@@ -22,17 +22,25 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
+  # Tuned: study replay__cai__ThesisTrackingObstacle-v0 (benchmarks/studies/replay/cai__ThesisTrackingObstacle-v0.log),
+  # trial 15 of 16, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
+  # (the top trial on seed 100 alone: 14); python -m benchmarks.tune --validate 2 --validation-seeds 101 102 103 --mode replay --algos cai --tasks ThesisTrackingObstacle-v0
+  # Command: python -m benchmarks.tune --mode replay --algos cai --tasks ThesisTrackingObstacle-v0 --trials 16
   policy: MlpPolicy
   n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
-  learning_rate: 0.001
+  learning_rate: lin_0.001629
   buffer_size: 100000
-  batch_size: 64
+  batch_size: 128
   learning_starts: 1000
-  tau: 0.005
+  tau: 0.0013
   n_timesteps: 100000
-  gamma: 0.95
-  exploration_std: 0.1
-  policy_kwargs: "dict(net_arch=[64, 64])"
+  gamma: 0.8754
+  exploration_std: 0.2622
+  actor_learning_rate: lin_2.955e-05
+  reward_scale: 2.005
+  improve_toward: sampled
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
   policy: MlpPolicy
