@@ -154,10 +154,12 @@ def _yaml_value(value: Any) -> str:
     return str(value)
 
 
-def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None = None) -> str:
+def apply_best(mode: str, algo: str, task: str, trials: int | None = None, file: Path | None = None) -> str:
     """Write a finished study's best trial into the shipped file's entry for ``task`` (values to 4
     significant digits), marked with the study; when the best trial is the queued shipped settings,
-    only the mark changes (the study kept them). The entry's other keys and comments stay."""
+    only the mark changes (the study kept them). The entry's other keys and comments stay. The mark's
+    command names ``trials``, by default the study's own count (its trials that did not fail, as
+    ``--max-total-trials`` counts them)."""
     import optuna
 
     from sb3_contcontrol.zoo.config import config_file, policy_kwargs_text
@@ -178,6 +180,8 @@ def apply_best(mode: str, algo: str, task: str, trials: int, file: Path | None =
     marks = ("  # Tuned", "  # Study", "  # best of", "  # trial", "  # (trial", "  # Command", "  # Chosen")
     marks += ("  # (the top", "  # its search space", "  # one of its trials)")
     body = [line for line in lines[start + 1 : end] if not line.startswith(marks)]
+    if trials is None:
+        trials = sum(trial.state != optuna.trial.TrialState.FAIL for trial in study.trials)
     shown = f"benchmarks/studies/{mode}/{algo}__{task}.log"
     command = f"python -m benchmarks.tune --mode {mode} --algos {algo} --tasks {task} --trials {trials}"
     if validation is not None:
@@ -382,7 +386,7 @@ def main() -> None:
         for task in args.tasks:
             for algo in args.algos:
                 if journal(args.mode, algo, task).exists():
-                    print(apply_best(args.mode, algo, task, args.trials))
+                    print(apply_best(args.mode, algo, task))
         return
     if not args.summary:
         studies = [(algo, task) for task in args.tasks for algo in args.algos]

@@ -192,9 +192,12 @@ def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monke
     trial = study.ask()
     sampler("cai")(trial, 1, 1, {})
     study.tell(trial, 900.0)
+    study.tell(study.ask(), state=optuna.trial.TrialState.FAIL)  # a killed trial: not counted in the command
     file = tmp_path / "cai.yml"
     shutil.copy(config_file("cai"), file)
-    assert "trial 1" in tune.apply_best("thesis", "cai", "ThesisCartPole-v0", 24, file)
+    assert "trial 1" in tune.apply_best("thesis", "cai", "ThesisCartPole-v0", file=file)
+    # The mark's command names the study's own trial count, not a default.
+    assert "--tasks ThesisCartPole-v0 --trials 2\n" in file.read_text()
     entry = load_entry(file, "ThesisCartPole-v0")
     assert entry["learning_rate"] == "lin_0.01235" and entry["actor_learning_rate"] == "lin_0.006173"
     assert entry["gamma"] == 0.9797  # to 4 digits, which leaves 1 - γ two: the file still holds the trial
