@@ -381,9 +381,9 @@ def epsilon_schedule(runs: list[dict[str, Any]]) -> str:
     return "ε decaying as their files set it (" + "; ".join(text(*schedule) for schedule in schedules) + ")"
 
 
-def claim_rows(matrices: dict[str, np.ndarray]) -> list[tuple[str, str, tuple[float, float, float], str]]:
-    """The thesis's claims as probabilities of improvement: (claim, comparison, P(X > Y), verdict) for
-    each pair of labels the grid has."""
+def claim_rows(matrices: dict[str, np.ndarray]) -> list[tuple[str, str, str, tuple[float, float, float], str]]:
+    """The thesis's claims as probabilities of improvement: (claim, X, Y, P(X > Y), verdict) for each
+    pair of labels the grid has."""
     comparisons: list[tuple[str, str, str]] = []
     for rival in RIVALS:
         comparisons.append(("CAI best of the four", "CAI gaussian thesis", f"{rival} gaussian thesis"))
@@ -399,7 +399,7 @@ def claim_rows(matrices: dict[str, np.ndarray]) -> list[tuple[str, str, tuple[fl
     for claim, x, y in comparisons:
         if x in matrices and y in matrices:
             probability = statistics.probability_of_improvement(matrices[x], matrices[y])
-            rows.append((claim, f"{x} > {y}", probability, statistics.verdict(probability)))
+            rows.append((claim, x, y, probability, statistics.verdict(probability)))
     return rows
 
 
@@ -420,9 +420,10 @@ def across_tasks(
     runs: list[dict[str, Any]], references: dict[str, dict[str, float]], figures: Path | None
 ) -> list[str]:
     """The aggregate view and the thesis's claims (empty when no label covers every task)."""
-    matrices, tasks, per_task = statistics.score_matrices(final_scores(runs), references)
+    matrices, tasks = statistics.score_matrices(final_scores(runs), references)
     if not matrices:
         return []
+    per_task = {label: matrix.shape[0] for label, matrix in matrices.items()}
     estimates = statistics.aggregates(matrices)
     lines = [
         "## All tasks together",
@@ -469,10 +470,9 @@ def across_tasks(
         "| claim | comparison | runs per task (X, Y) | P(X > Y) [interval] | verdict |",
         "|---|---|---|---|---|",
     ]
-    for claim, comparison, probability, verdict_text in rows:
-        x, y = comparison.split(" > ")
+    for claim, x, y, probability, verdict_text in rows:
         runs = f"{per_task[x]}, {per_task[y]}"
-        lines.append(f"| {claim} | {comparison} | {runs} | {_interval_text(probability)} | {verdict_text} |")
+        lines.append(f"| {claim} | {x} > {y} | {runs} | {_interval_text(probability)} | {verdict_text} |")
     lines.append("")
     return lines
 

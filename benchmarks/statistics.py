@@ -74,7 +74,7 @@ def normalize(score: float, references: dict[str, float]) -> float:
 
 def score_matrices(
     finals: dict[str, dict[str, list[float | None]]], references: dict[str, dict[str, float]]
-) -> tuple[dict[str, np.ndarray], list[str], dict[str, int]]:
+) -> tuple[dict[str, np.ndarray], list[str]]:
     """Normalised final scores as rliable takes them: {label: runs x tasks}.
 
     ``finals[label][task]`` lists the label's final scores by seed (None for a diverged run, which
@@ -84,7 +84,7 @@ def score_matrices(
     the labels need not agree, since rliable resamples each label, and each side of a probability of
     improvement, on its own; a 10-seed row is not cut to a 3-seed row's length.
 
-    :return: the matrices, the tasks (columns) and each label's runs per task
+    :return: the matrices (a label's runs per task: its matrix's rows) and the tasks (columns)
     """
 
     def normalisable(task: str) -> bool:
@@ -101,7 +101,7 @@ def score_matrices(
             scores = finals[label][task][: runs[label]]
             columns.append([0.0 if s is None else normalize(s, references[task]) for s in scores])
         matrices[label] = np.array(columns, dtype=float).T
-    return matrices, tasks, runs
+    return matrices, tasks
 
 
 def aggregates(matrices: dict[str, np.ndarray]) -> dict[str, dict[str, tuple[float, float, float]]]:

@@ -33,9 +33,10 @@ def test_score_matrices_count_a_diverged_run_as_random_and_keep_only_labels_on_e
         "WF": {"ThesisCartPole-v0": [0.0, 250.0], "ThesisTracking-v0": [-5.0, -4.0]},
         "TD3": {"ThesisCartPole-v0": [1000.0]},  # no tracking run: left out of the aggregate
     }
-    matrices, tasks, runs = statistics.score_matrices(finals, REFERENCES)
+    matrices, tasks = statistics.score_matrices(finals, REFERENCES)
     assert tasks == ["ThesisCartPole-v0", "ThesisTracking-v0"] and set(matrices) == {"CAI", "WF"}
     # Each label keeps the runs of its sparsest task: CAI's 3 are not cut to WF's 2.
+    runs = {label: matrix.shape[0] for label, matrix in matrices.items()}
     assert runs == {"CAI": 3, "WF": 2}
     np.testing.assert_allclose(matrices["CAI"], [[1.0, 1.0], [0.0, 0.5], [0.5, 0.0]])  # runs x tasks
     np.testing.assert_allclose(matrices["WF"], [[0.0, 0.0], [0.25, 0.25]])
