@@ -9,8 +9,12 @@ changes the method: it needs its own reason and a deliberate re-recording:
 
     python -m tests.test_fingerprints --write
 
-The figures depend on torch's CPU kernels: they hold for this machine's torch (the one
-constraints.txt pins); another build of torch may round differently.
+The figures depend on torch's CPU kernels, which torch and its BLAS pick by processor: the
+same code and torch build (the one constraints.txt pins) gave other figures on the AVX2 AMD EPYC
+machine of 2026-12-19 than on the machine they were first recorded on. So each set is kept under
+the machine it was recorded on (`machine()`: torch's CPU capability and the processor's model
+name), and on a machine with no set the test is skipped, saying so. Record a new machine's set
+only from a commit whose fingerprints pass on a recorded machine (``--write`` keeps the others).
 """
 
 import hashlib
@@ -153,16 +157,35 @@ def fingerprint(variant: str, kwargs: dict[str, Any], n_envs: int, normalize: bo
     return digest.hexdigest()[:20]
 
 
+def machine() -> str:
+    """The key of this machine's set: torch's CPU capability and the processor's model name."""
+    model = "unknown processor"
+    cpuinfo = Path("/proc/cpuinfo")
+    if cpuinfo.exists():
+        for line in cpuinfo.read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    return f"{th.backends.cpu.get_cpu_capability()}, {model}"
+
+
 @pytest.mark.parametrize("name", list(cases()))
 def test_thesis_mode_learns_the_recorded_numbers(name):
-    recorded = json.loads(FILE.read_text())
+    sets = json.loads(FILE.read_text())["machines"]
+    if machine() not in sets:
+        pytest.skip(f"no fingerprints recorded for this machine ({machine()}); recorded: {', '.join(sets)}")
+    recorded = sets[machine()]
     assert name in recorded, f"no fingerprint recorded for {name}: python -m tests.test_fingerprints --write"
     assert fingerprint(*cases()[name]) == recorded[name]
 
 
 if __name__ == "__main__":
     if sys.argv[1:] != ["--write"]:
-        sys.exit("usage: python -m tests.test_fingerprints --write  (re-records every fingerprint)")
+        sys.exit("usage: python -m tests.test_fingerprints --write  (re-records this machine's fingerprints)")
     th.set_num_threads(1)
-    FILE.write_text(json.dumps({name: fingerprint(*case) for name, case in cases().items()}, indent=1) + "\n")
-    print(f"wrote {FILE}")
+    sets = json.loads(FILE.read_text())["machines"] if FILE.exists() else {}
+    sets[machine()] = {name: fingerprint(*case) for name, case in cases().items()}
+    tmp = FILE.with_suffix(".tmp")
+    tmp.write_text(json.dumps({"machines": sets}, indent=1) + "\n")
+    tmp.replace(FILE)
+    print(f"wrote {FILE}: {machine()}")
