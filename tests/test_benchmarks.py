@@ -530,3 +530,64 @@ def test_defaults_monitor_counts_every_training_episode_by_how_it_ended():
     assert [row[0] for row in monitor.endings] == [150, 300]
     # an untrained policy drops the pole within 300 steps, several times: each ending counted once
     assert sum(sum(row[1:]) for row in monitor.endings) == sum(episodes) > 1
+
+
+def test_distillation_regresses_the_actor_onto_the_teacher():
+    import gymnasium as gym
+    import torch as th
+
+    from benchmarks.distill import fit, reference, rollout
+    from benchmarks.learning import build_model
+    from sb3_contcontrol.envs import DetourPursuitPolicy
+
+    env = gym.make("ThesisTrackingObstacle-v0")
+    teacher = reference("ThesisTrackingObstacle-v0", env)
+    assert isinstance(teacher, DetourPursuitPolicy)
+    states = rollout(env, lambda seen: teacher.predict(seen)[0], seed=20_000)
+    assert states.shape == (300, 4)
+    labels = teacher.predict(states)[0]
+    actor = build_model("CAI", "ThesisTrackingObstacle-v0", seed=0).policy.actor
+    with th.no_grad():
+        before = float(((actor(th.as_tensor(states)) - th.as_tensor(labels)) ** 2).mean())
+    after = fit(actor, states, labels, epochs=30, batch_size=64, seed=0)
+    assert after < before / 4
+
+
+def test_distillation_records_the_states_of_every_round():
+    from benchmarks.distill import distill
+
+    record = distill("CAI", "ThesisTracking-v0", seed=0, rounds=2, episodes=1, epochs=1)
+    assert record["states"] == 600 and len(record["losses"]) == 2
+    assert record["net_arch"] == [64] and record["activation_fn"] == "Tanh"  # the shipped tracking actor
+    assert np.isfinite(record["score"]) and record["score"] < 0.0 and 0.0 <= record["caught"] <= 1.0
+
+
+@pytest.mark.parametrize("better", [True, False])
+def test_the_q_judged_ablation_moves_the_actor_only_toward_actions_q_ranks_above_its_own(better):
+    import torch as th
+
+    from benchmarks.cai_critic import QJudgedCAI
+    from sb3_contcontrol import CAI
+
+    settings = {**CAI.presets["replay"], "buffer_size": 10, "learning_rate": 1e-12, "actor_learning_rate": 0.1}
+    model = CAI("MlpPolicy", "ThesisTracking-v0", **settings, seed=0)
+    model = QJudgedCAI.from_cai(model)
+    model.learn(1)  # the logger and the progress
+    with th.no_grad():  # Q(s, a) = tanh(tanh(a_x)): the larger the first action, the better
+        weight = th.zeros_like(model.q_net[0].weight)
+        weight[0, 4] = 1.0
+        for layer in model.q_net:
+            if isinstance(layer, th.nn.Linear):
+                layer.weight.copy_(th.eye(*layer.weight.shape) if layer is not model.q_net[0] else weight)
+                layer.bias.zero_()
+    observation = np.zeros((1, 4), dtype=np.float32)
+    own = model.actor(th.as_tensor(observation))[0, 0].clamp(-1, 1).item()
+    tried = np.array([[own + (0.3 if better else -0.3), 0.0]], dtype=np.float32)
+    model.replay_buffer.reset()
+    model.replay_buffer.add(observation, observation, tried, np.zeros(1), np.zeros(1), [{}])
+    before = [p.clone() for p in model.actor.parameters()]
+    model.train(gradient_steps=1, batch_size=1)
+    moved = any(not th.equal(a, b) for a, b in zip(before, model.actor.parameters(), strict=True))
+    assert moved == better
+    if better:
+        assert model.actor(th.as_tensor(observation))[0, 0].item() > own
