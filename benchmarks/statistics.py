@@ -10,8 +10,8 @@ of the statistical precipice", 2021), the field's library for them:
   over another, averaged over the tasks, with its interval;
 - learning curves: the median over seeds at each evaluation with its interval.
 
-Bootstraps use ``REPS`` replications and a fixed random state, so a report made twice from the
-same runs is the same report.
+Bootstraps use ``REPS`` replications and a fixed seed for each estimate, so a report made twice
+from the same runs is the same report, and an interval depends only on the scores it is of.
 """
 
 import warnings
@@ -23,19 +23,37 @@ REPS = 2000
 CONFIDENCE = 0.95
 
 
-def _random_state(seed: int = 0) -> np.random.RandomState:
-    return np.random.RandomState(seed)
+SEED = 0
 
 
 def _interval_estimates(score_dict: dict[str, Any], func: Any) -> tuple[dict[str, Any], dict[str, Any]]:
-    """rliable's ``get_interval_estimates`` with the report's replications, coverage and random state."""
+    """rliable's ``get_interval_estimates`` with the report's replications and coverage, each key's
+    bootstrap drawn from the same seed.
+
+    rliable 1.2's stratified bootstraps take a ``random_state`` but draw their resampling indices
+    from NumPy's global generator (``np.random.choice`` in ``update_indices``), so with one call
+    for all keys an interval depended on what the process had drawn before and on the keys ahead of
+    it in the dict. Each key is therefore bootstrapped in a call of its own with the global
+    generator seeded with ``SEED``, and the generator's state is put back afterwards.
+    """
     from rliable import library as rly
 
-    with warnings.catch_warnings():  # arch's notice that RandomState gives way to Generator one day
-        warnings.simplefilter("ignore", FutureWarning)
-        return rly.get_interval_estimates(
-            score_dict, func, reps=REPS, confidence_interval_size=CONFIDENCE, random_state=_random_state()
-        )
+    points: dict[str, Any] = {}
+    intervals: dict[str, Any] = {}
+    saved = np.random.get_state()
+    try:
+        for key, scores in score_dict.items():
+            np.random.seed(SEED)
+            with warnings.catch_warnings():  # arch's notice that RandomState gives way to Generator one day
+                warnings.simplefilter("ignore", FutureWarning)
+                point, interval = rly.get_interval_estimates(
+                    {key: scores}, func, reps=REPS, confidence_interval_size=CONFIDENCE,
+                    random_state=np.random.RandomState(SEED),
+                )  # fmt: skip
+            points[key], intervals[key] = point[key], interval[key]
+    finally:
+        np.random.set_state(saved)
+    return points, intervals
 
 
 def _estimate(scores: np.ndarray | tuple[np.ndarray, ...], func: Any) -> tuple[float, float, float]:

@@ -132,3 +132,21 @@ def test_the_epsilon_schedule_is_read_from_the_runs_hyperparameters():
     assert (
         both.startswith("ε decaying as their files set it (from 1 to 0.01 over the run") and "; from 1 to 0.05" in both
     )
+
+
+def test_an_interval_depends_only_on_its_scores():
+    # rliable draws its bootstrap indices from NumPy's global generator: what ran before, and the
+    # labels ahead in the same call, must not move an interval.
+    rng = np.random.default_rng(1)
+    x, y = rng.normal(size=(10, 3)), rng.normal(size=(3, 3))
+    first = statistics.probability_of_improvement(x, y)
+    np.random.seed(123)
+    np.random.random(1000)
+    assert statistics.probability_of_improvement(x, y) == first
+    alone = statistics.aggregates({"b": x})["b"]
+    assert statistics.aggregates({"a": y, "b": x})["b"] == alone
+    np.random.seed(7)
+    state = np.random.get_state()
+    statistics.aggregates({"b": x})
+    after = np.random.get_state()
+    assert state[0] == after[0] and np.array_equal(state[1], after[1]) and state[2:] == after[2:]  # left as found
