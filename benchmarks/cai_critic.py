@@ -37,19 +37,22 @@ from torch import nn
 from torch.nn import functional as F
 
 from benchmarks.learning import append, build_model, load
-from benchmarks.obstacle import TASK, anatomy
+from benchmarks.obstacle import TASK as OBSTACLE
+from benchmarks.obstacle import anatomy
+from benchmarks.tracking import TASK as TRACKING
+from benchmarks.tracking import following
 from sb3_contcontrol import CAI
 
 
 class QJudgedCAI(CAI):
-    """CAI (replay mode) whose actor test is Q(s, clip(a)) > Q(s, clip(A(s))), from an action-value
-    critic with a Polyak target, in place of δ > 0 from the state value. Build it from a CAI model
-    with :meth:`from_cai`, which keeps every setting and network of that model."""
+    """CAI whose actor test is Q(s, clip(a)) > Q(s, clip(A(s))), from an action-value critic, in
+    place of δ > 0 from the state value. Replay mode: Q learns from minibatches with Adam and a
+    Polyak target; thesis mode: one plain SGD step a transition at the V critic's rate, bootstrapping
+    from Q itself, the test taken before the step as CAI takes δ. Build it from a CAI model with
+    :meth:`from_cai`, which keeps every setting and network of that model."""
 
     @classmethod
     def from_cai(cls, model: CAI) -> "QJudgedCAI":
-        if model.online:
-            raise ValueError("QJudgedCAI: replay mode only (online=False)")
         model.__class__ = cls
         model._setup_action_value_critic()
         return model  # type: ignore[return-value]
@@ -64,7 +67,35 @@ class QJudgedCAI(CAI):
         self.q_optimizer = th.optim.Adam(self.q_net.parameters(), lr=self.lr_schedule(1.0))
         self.tau = self.tau if self.tau is not None else 0.005
 
+    def _train_online(self) -> None:
+        """Thesis mode: θ_Q ← θ_Q + α δ_Q ∂Q(s, a)/∂θ_Q with δ_Q = r + γ (1 - done) Q(s', clip(A(s'))) - Q(s, a),
+        and, where Q(s, clip(a)) > Q(s, clip(A(s))) before that step, θ_A ← θ_A + β (a - A(s)) ∂A(s)/∂θ_A."""
+        self._n_updates += 1
+        obs_and_next, actions, rewards, bootstrap = self._take_online_transition()
+        critic_lr, actor_lr = self._current_learning_rates()
+        n = actions.shape[0]
+        obs, next_obs = obs_and_next[:n], obs_and_next[n:]
+        executed = actions.clamp(-1.0, 1.0)
+        with th.no_grad():
+            next_q = self.q_net(th.cat((next_obs, self._actor_action(next_obs).clamp(-1.0, 1.0)), dim=1))
+            own = self.q_net(th.cat((obs, self._actor_action(obs).clamp(-1.0, 1.0)), dim=1))
+        q = self.q_net(th.cat((obs, executed), dim=1))
+        better = (q.detach() > own).float()
+        td_error = (rewards + bootstrap * next_q - q).detach()
+        self.q_net.zero_grad()
+        q.backward(td_error)  # each parameter's .grad is δ_Q ∂Q(s, a)/∂θ
+        with th.no_grad():
+            for parameter in self.q_net.parameters():
+                parameter.add_(parameter.grad, alpha=critic_lr)
+            if bool(better.any()) and self._draw_actor_update():
+                policy_actions, actor_cache = self._actor_form.forward(obs)
+                direction = (actions - policy_actions) * better
+                self._sgd_step(self._actor_params, self._actor_form.backward(actor_cache, direction)[0], actor_lr)
+
     def train(self, gradient_steps: int, batch_size: int = 256) -> None:
+        if self.online:
+            self._train_online()
+            return
         critic_lr, actor_lr = self._current_learning_rates()
         update_learning_rate(self.q_optimizer, critic_lr)
         update_learning_rate(self.actor.optimizer, actor_lr)
@@ -96,28 +127,35 @@ class QJudgedCAI(CAI):
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
 
 
-def run(critic: str, seed: int, steps: int, overrides: dict[str, Any]) -> dict[str, Any]:
-    """Train CAI (replay mode, the file's obstacle entry) with ``critic`` judging its actions; its record."""
+# What each task's record keeps of the greedy policy: the obstacle task's split by the wall, tracking's catch-up.
+MEASURES = {OBSTACLE: anatomy, TRACKING: following}
+
+
+def run(critic: str, task: str, mode: str, seed: int, steps: int, overrides: dict[str, Any]) -> dict[str, Any]:
+    """Train CAI (the file's entry for ``task`` in ``mode``) with ``critic`` judging its actions; its record."""
     th.set_num_threads(1)
-    model = build_model("CAI", TASK, seed, overrides or None, mode="replay")
+    model = build_model("CAI", task, seed, overrides or None, mode=mode)
     if critic == "action":
         model = QJudgedCAI.from_cai(model)
     start = time.perf_counter()
     model.learn(steps)
     return {
         "critic": critic,
-        "task": TASK,
+        "task": task,
+        "mode": mode,
         "seed": seed,
         "steps": steps,
         "overrides": overrides,
         "seconds": time.perf_counter() - start,
-        **anatomy(model),
+        **MEASURES[task](model),
     }
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--critic", nargs="+", default=["state", "action"], choices=["state", "action"])
+    parser.add_argument("--task", default=OBSTACLE, choices=sorted(MEASURES))
+    parser.add_argument("--mode", default="replay", choices=["thesis", "replay"], help="CAI's file and regime")
     parser.add_argument("--seeds", nargs="+", type=int, default=[101, 102, 103])
     parser.add_argument("--steps", type=int, default=100_000)
     parser.add_argument("--set", nargs="*", default=[], help="overrides of the replay file's values as key=json")
@@ -129,34 +167,51 @@ def main() -> None:
     overrides = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.set}
 
     def key(r: dict) -> tuple:
-        return r["critic"], r["seed"], r["steps"], json.dumps(r["overrides"], sort_keys=True)
+        # records from before --mode are replay mode's
+        settings = json.dumps(r["overrides"], sort_keys=True)
+        return r["critic"], r["task"], r.get("mode", "replay"), r["seed"], r["steps"], settings
 
     done = {key(r) for r in load(args.out)}
+    planned = {"task": args.task, "mode": args.mode, "steps": args.steps, "overrides": overrides}
     todo = [
         (critic, seed)
         for critic in args.critic
         for seed in args.seeds
-        if key({"critic": critic, "seed": seed, "steps": args.steps, "overrides": overrides}) not in done
+        if key(planned | {"critic": critic, "seed": seed}) not in done
     ]
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        futures = [pool.submit(run, critic, seed, args.steps, overrides) for critic, seed in todo]
+        futures = [pool.submit(run, critic, args.task, args.mode, seed, args.steps, overrides) for critic, seed in todo]
         for future in as_completed(futures):
             record = future.result()
             append(args.out, record)
             print(json.dumps(record), flush=True)
-    print("| critic | settings | seed | score | steps with the wall between | distance on them | distance elsewhere |")
+    print("| critic | task | mode | settings | seed | score | details |")
     print("| --- | --- | --- | --- | --- | --- | --- |")
-    for r in sorted(load(args.out), key=lambda r: (r["critic"], json.dumps(r["overrides"]), r["seed"])):
+    records = sorted(load(args.out), key=lambda r: (*key(r)[1:3], r["critic"], key(r)[-1], r["seed"]))
+    for r in records:
         settings = json.dumps(r["overrides"]) if r["overrides"] else ""
         print(
-            f"| {r['critic']} | {settings} | {r['seed']} | {r['score']:.3f} | {100 * r['behind_share']:.0f}% "
-            f"| {r['behind_distance']:.2f} | {r['open_distance']:.2f} |"
+            f"| {r['critic']} | {r['task']} | {r.get('mode', 'replay')} | {settings} | {r['seed']} | {r['score']:.3f} "
+            f"| {details(r)} |"
         )
-    scores = {}
-    for r in load(args.out):
-        scores.setdefault((r["critic"], json.dumps(r["overrides"])), []).append(r["score"])
-    for (critic, settings), values in sorted(scores.items()):
-        print(f"{critic} {settings}: mean {np.mean(values):.3f} over {len(values)} seeds")
+    scores: dict[tuple, list[float]] = {}
+    for r in records:
+        scores.setdefault((r["task"], r.get("mode", "replay"), r["critic"], key(r)[-1]), []).append(r["score"])
+    for (task, mode, critic, settings), values in scores.items():
+        print(f"{task} {mode} {critic} {settings}: mean {np.mean(values):.3f} over {len(values)} seeds")
+
+
+def details(record: dict) -> str:
+    """The task's own measures of a record: the wall's share and distances, or tracking's catch-up."""
+    if record["task"] == OBSTACLE:
+        return (
+            f"{100 * record['behind_share']:.0f}% of steps behind the wall, {record['behind_distance']:.2f} from "
+            f"the target there, {record['open_distance']:.2f} elsewhere"
+        )
+    return (
+        f"catch-up {record['catch_up']:.1f} steps at {record['speed']:.3f} a step, "
+        f"{record['following']:.3f} behind while following"
+    )
 
 
 if __name__ == "__main__":

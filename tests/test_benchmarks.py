@@ -562,14 +562,17 @@ def test_distillation_records_the_states_of_every_round():
     assert np.isfinite(record["score"]) and record["score"] < 0.0 and 0.0 <= record["caught"] <= 1.0
 
 
+@pytest.mark.parametrize("mode", ["replay", "thesis"])
 @pytest.mark.parametrize("better", [True, False])
-def test_the_q_judged_ablation_moves_the_actor_only_toward_actions_q_ranks_above_its_own(better):
+def test_the_q_judged_ablation_moves_the_actor_only_toward_actions_q_ranks_above_its_own(better, mode):
     import torch as th
 
     from benchmarks.cai_critic import QJudgedCAI
     from sb3_contcontrol import CAI
 
-    settings = {**CAI.presets["replay"], "buffer_size": 10, "learning_rate": 1e-12, "actor_learning_rate": 0.1}
+    settings = {**CAI.presets[mode], "learning_rate": 1e-12, "actor_learning_rate": 0.1}
+    if mode == "replay":
+        settings["buffer_size"] = 10
     model = CAI("MlpPolicy", "ThesisTracking-v0", **settings, seed=0)
     model = QJudgedCAI.from_cai(model)
     model.learn(1)  # the logger and the progress
@@ -583,11 +586,35 @@ def test_the_q_judged_ablation_moves_the_actor_only_toward_actions_q_ranks_above
     observation = np.zeros((1, 4), dtype=np.float32)
     own = model.actor(th.as_tensor(observation))[0, 0].clamp(-1, 1).item()
     tried = np.array([[own + (0.3 if better else -0.3), 0.0]], dtype=np.float32)
-    model.replay_buffer.reset()
-    model.replay_buffer.add(observation, observation, tried, np.zeros(1), np.zeros(1), [{}])
+    if mode == "replay":
+        model.replay_buffer.reset()
+        model.replay_buffer.add(observation, observation, tried, np.zeros(1), np.zeros(1), [{}])
+    else:  # this step's transition, as collect_rollouts leaves it for the online update
+        model._online_transition = (observation, tried, np.zeros(1), observation, np.zeros(1))
     before = [p.clone() for p in model.actor.parameters()]
     model.train(gradient_steps=1, batch_size=1)
     moved = any(not th.equal(a, b) for a, b in zip(before, model.actor.parameters(), strict=True))
     assert moved == better
     if better:
         assert model.actor(th.as_tensor(observation))[0, 0].item() > own
+
+
+def test_the_q_judged_ablation_steps_q_toward_its_td_target_in_thesis_mode():
+    import torch as th
+
+    from benchmarks.cai_critic import QJudgedCAI
+    from sb3_contcontrol import CAI
+
+    model = QJudgedCAI.from_cai(CAI("MlpPolicy", "ThesisTracking-v0", **CAI.presets["thesis"], seed=0))
+    model.learn(1)
+    observation, next_observation = np.zeros((1, 4), np.float32), np.full((1, 4), 0.5, np.float32)
+    action = np.array([[0.4, -0.2]], np.float32)
+    pair = th.as_tensor(np.concatenate((observation, action), axis=1))
+    with th.no_grad():
+        next_action = model.actor(th.as_tensor(next_observation)).clamp(-1, 1)
+        target = 1.0 + model.gamma * model.q_net(th.cat((th.as_tensor(next_observation), next_action), dim=1))
+        error_before = (target - model.q_net(pair)).abs().item()
+    model._online_transition = (observation, action, np.ones(1), next_observation, np.zeros(1))
+    model.train(gradient_steps=1, batch_size=1)
+    with th.no_grad():
+        assert (target - model.q_net(pair)).abs().item() < error_before
