@@ -19,6 +19,11 @@ asks whether r + γ V(s') beat V(s), a test of the behaviour at the time the sam
 the Q-judged rule reaches the Q methods' scores, CAI's state-value critic is what holds it back
 here; if not, the rule of moving toward tried actions is. Not a shipped variant: an ablation.
 
+``--task ThesisTracking-v0`` runs it on tracking (the record then holds the catch-up measures of
+``benchmarks.tracking``) and ``--mode thesis`` on the thesis-mode file: there Q takes one plain SGD
+step a transition, at the V critic's rate, toward r + γ (1 - done) Q(s', clip(A(s'))) (no target
+network, as in thesis mode), and the test is taken before that step, as CAI takes δ.
+
 Runs go one JSON line each to ``--out`` (a run already there is not run again).
 """
 
