@@ -2,23 +2,30 @@
 # rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see docs/benchmarks.md).
 
 ThesisTracking-v0:
-  # Tuned: study thesis__cai__ThesisTracking-v0 (benchmarks/studies/thesis/cai__ThesisTracking-v0.log),
-  # trial 34 of 72, tuning seed 100, values to 4 digits.
+  # The actor's half tuned: study thesis__cai__ThesisTracking-v0 (benchmarks/studies/thesis/cai__ThesisTracking-v0.log),
+  # trial 34 of 72, tuning seed 100, values to 4 digits: exploration_std, actor_learning_rate.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106 107 108 109 110 111 112, the best mean
   # (the top trial on seed 100 alone: 57); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 107 108 109 110 111 112 --mode thesis --algos cai --tasks ThesisTracking-v0
   # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTracking-v0 --trials 72
+  # The critic's half (gamma, learning_rate, reward_scale, ReLU units) is thesis-mode ADHDP's tracking entry
+  # (study thesis__adhdp__ThesisTracking-v0, trial 22; adhdp.yml), outside CAI's space (a constant critic rate
+  # beside a decaying actor rate). On tuning seeds 101-112 it scores -0.246 +- 0.009 against trial 34's
+  # own critic settings' -0.263 +- 0.027, better on 9 of 12 (session 24, docs/cai.md);
+  # python -m benchmarks.learning --methods CAI --tasks ThesisTracking-v0 --seeds 12 --first-seed 101 --jobs 2
+  # --set gamma=0.9322 learning_rate=0.09674 reward_scale=0.1093 policy_kwargs='"dict(net_arch=[64], activation_fn=nn.ReLU)"'
+  # --out benchmarks/results/cai-tracking-relu.jsonl (and the same without --set, the file before).
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.9602
+  gamma: 0.9322
   exploration_std: 0.4713
-  learning_rate: lin_0.01194
+  learning_rate: 0.09674
   actor_learning_rate: lin_0.006973
-  reward_scale: 58.49
+  reward_scale: 0.1093
   improve_toward: sampled  # added to trial 34 (of 48) on tuning seeds 100-108: -0.258 against -0.291 (docs/cai.md)
-  policy_kwargs: "dict(net_arch=[64])"
+  policy_kwargs: "dict(net_arch=[64], activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
   # Tuned: study thesis__cai__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/cai__ThesisTrackingObstacle-v0.log),
