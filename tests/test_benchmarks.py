@@ -149,19 +149,23 @@ def test_tune_queues_the_shipped_settings_once_and_the_zoo_runs_them_first(tmp_p
     from sb3_contcontrol.zoo import build_model
     from sb3_contcontrol.zoo.hyperparams_opt import convert_params, sampler
 
+    # CAI's obstacle entry, which the space expresses (its tracking entry pairs a constant critic rate
+    # with a decaying actor rate, which it does not: no warm start there).
+    task = "ThesisTrackingObstacle-v0"
+    assert not tune.warm_start(tmp_path / "tracking.log", "thesis", "cai", "ThesisTracking-v0")
     path = tmp_path / "study.log"
-    assert tune.warm_start(path, "thesis", "cai", "ThesisTracking-v0")
-    assert not tune.warm_start(path, "thesis", "cai", "ThesisTracking-v0")  # once per study
-    assert not tune.warm_start(tmp_path / "other.log", "thesis", "cai", "ThesisTracking-v0", trials=0)  # finished
+    assert tune.warm_start(path, "thesis", "cai", task)
+    assert not tune.warm_start(path, "thesis", "cai", task)  # once per study
+    assert not tune.warm_start(tmp_path / "other.log", "thesis", "cai", task, trials=0)  # finished
     storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
-    study = optuna.load_study(study_name="thesis__cai__ThesisTracking-v0", storage=storage)
+    study = optuna.load_study(study_name=f"thesis__cai__{task}", storage=storage)
     (waiting,) = study.get_trials(states=(optuna.trial.TrialState.WAITING,))
     # The zoo's sampler asks for these names: the queued values fix every one of them.
     trial = study.ask()
     sampled = sampler("cai")(trial, 1, 1, {})
     assert trial.params == waiting.system_attrs["fixed_params"] and trial.user_attrs["shipped"] == "thesis/cai.yml"
-    model, _ = build_model("cai", "ThesisTracking-v0", hyperparams=sampled)
-    shipped, _ = build_model("cai", "ThesisTracking-v0")
+    model, _ = build_model("cai", task, hyperparams=sampled)
+    shipped, _ = build_model("cai", task)
     assert model.gamma == pytest.approx(shipped.gamma) and model.reward_scale == pytest.approx(shipped.reward_scale)
     assert model.exploration_std == pytest.approx(shipped.exploration_std)
     assert convert_params(trial.params) == sampled
@@ -319,28 +323,31 @@ def test_validation_always_weighs_the_files_entry_as_the_trial_that_holds_it(tmp
     from sb3_contcontrol.zoo.config import config_file, load_entry
     from sb3_contcontrol.zoo.hyperparams_opt import sampler, shipped_params
 
-    path, study = _empty_cai_tracking_study(tmp_path, monkeypatch)
-    in_file = shipped_params(load_entry(config_file("cai"), "ThesisTracking-v0"), "cai")
-    other = {**in_file, "learning_rate": 0.002, "activation_fn": "relu"}
+    task = "ThesisTrackingObstacle-v0"  # CAI's entry there is one the space expresses (ReLU units)
+    path, study = _empty_cai_tracking_study(tmp_path, monkeypatch, task)
+    in_file = shipped_params(load_entry(config_file("cai"), task), "cai")
+    other = {**in_file, "learning_rate": 0.002}
     for values, value in ((other, -1.0), (in_file, -2.0)):  # the file's entry (an earlier apply's) is not on top
         study.enqueue_trial(values)
         trial = study.ask()
         sampler("cai")(trial, 1, 1, {})
         study.tell(trial, value)
-    chosen, means = tune.validate("thesis", "cai", "ThesisTracking-v0", top=1, seeds=[101], steps=200)
+    chosen, means = tune.validate("thesis", "cai", task, top=1, seeds=[101], steps=200)
     assert set(means) == {0, 1}  # trial 1 holds the file's entry: it competes, and nothing runs "as it is"
+    # A trial from before the space had units ran with the default, tanh: not the file's ReLU entry.
+    assert in_file["activation_fn"] == "relu"
     before_units = {name: value for name, value in in_file.items() if name != "activation_fn"}
-    assert tune._holds(config_file("cai"), "ThesisTracking-v0", "cai", "thesis", before_units)  # tanh, as then
-    assert not tune._holds(
-        config_file("cai"), "ThesisTracking-v0", "cai", "thesis", {**in_file, "activation_fn": "relu"}
-    )
+    assert not tune._holds(config_file("cai"), task, "cai", "thesis", before_units)
+    assert not tune._holds(config_file("cai"), task, "cai", "thesis", {**in_file, "activation_fn": "tanh"})
+    tanh_entry = shipped_params(load_entry(config_file("cai"), "ThesisCartPole-v0"), "cai")  # the default units
+    before_units = {name: value for name, value in tanh_entry.items() if name != "activation_fn"}
+    assert tanh_entry["activation_fn"] == "tanh"
+    assert tune._holds(config_file("cai"), "ThesisCartPole-v0", "cai", "thesis", before_units)
     # A trial from before improve_toward joined the space runs with the file's value: it holds the entry.
     assert in_file["improve_toward"] == "sampled"
     before_option = {name: value for name, value in in_file.items() if name != "improve_toward"}
-    assert tune._holds(config_file("cai"), "ThesisTracking-v0", "cai", "thesis", before_option)
-    assert not tune._holds(
-        config_file("cai"), "ThesisTracking-v0", "cai", "thesis", {**in_file, "improve_toward": "executed"}
-    )
+    assert tune._holds(config_file("cai"), task, "cai", "thesis", before_option)
+    assert not tune._holds(config_file("cai"), task, "cai", "thesis", {**in_file, "improve_toward": "executed"})
 
 
 def test_targets_count_only_the_shipped_settings_and_judge_each_task():
@@ -558,7 +565,7 @@ def test_distillation_records_the_states_of_every_round():
 
     record = distill("CAI", "ThesisTracking-v0", seed=0, rounds=2, episodes=1, epochs=1)
     assert record["states"] == 600 and len(record["losses"]) == 2
-    assert record["net_arch"] == [64] and record["activation_fn"] == "Tanh"  # the shipped tracking actor
+    assert record["net_arch"] == [64] and record["activation_fn"] == "ReLU"  # the shipped tracking actor
     assert np.isfinite(record["score"]) and record["score"] < 0.0 and 0.0 <= record["caught"] <= 1.0
 
 
