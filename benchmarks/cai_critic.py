@@ -89,9 +89,9 @@ class QJudgedCAI(CAI):
         td_error = (rewards + bootstrap * next_q - q).detach()
         self.q_net.zero_grad()
         q.backward(td_error)  # each parameter's .grad is δ_Q ∂Q(s, a)/∂θ
+        q_params = list(self.q_net.parameters())
+        self._sgd_step(q_params, tuple(parameter.grad for parameter in q_params), critic_lr)
         with th.no_grad():
-            for parameter in self.q_net.parameters():
-                parameter.add_(parameter.grad, alpha=critic_lr)
             if bool(better.any()) and self._draw_actor_update():
                 policy_actions, actor_cache = self._actor_form.forward(obs)
                 direction = (actions - policy_actions) * better
@@ -163,7 +163,7 @@ def main() -> None:
     parser.add_argument("--mode", default="replay", choices=["thesis", "replay"], help="CAI's file and regime")
     parser.add_argument("--seeds", nargs="+", type=int, default=[101, 102, 103])
     parser.add_argument("--steps", type=int, default=100_000)
-    parser.add_argument("--set", nargs="*", default=[], help="overrides of the replay file's values as key=json")
+    parser.add_argument("--set", nargs="*", default=[], help="overrides of the mode's file values as key=json")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results/cai-critic-ablation.jsonl"))
     args = parser.parse_args()
@@ -172,9 +172,7 @@ def main() -> None:
     overrides = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.set}
 
     def key(r: dict) -> tuple:
-        # records from before --mode are replay mode's
-        settings = json.dumps(r["overrides"], sort_keys=True)
-        return r["critic"], r["task"], r.get("mode", "replay"), r["seed"], r["steps"], settings
+        return (*group(r), r["seed"], r["steps"])
 
     done = {key(r) for r in load(args.out)}
     planned = {"task": args.task, "mode": args.mode, "steps": args.steps, "overrides": overrides}
@@ -192,18 +190,21 @@ def main() -> None:
             print(json.dumps(record), flush=True)
     print("| critic | task | mode | settings | seed | score | details |")
     print("| --- | --- | --- | --- | --- | --- | --- |")
-    records = sorted(load(args.out), key=lambda r: (*key(r)[1:3], r["critic"], key(r)[-1], r["seed"]))
-    for r in records:
-        settings = json.dumps(r["overrides"]) if r["overrides"] else ""
-        print(
-            f"| {r['critic']} | {r['task']} | {r.get('mode', 'replay')} | {settings} | {r['seed']} | {r['score']:.3f} "
-            f"| {details(r)} |"
-        )
+    records = sorted(load(args.out), key=key)
     scores: dict[tuple, list[float]] = {}
     for r in records:
-        scores.setdefault((r["task"], r.get("mode", "replay"), r["critic"], key(r)[-1]), []).append(r["score"])
+        task, mode, critic, settings = group(r)
+        print(f"| {critic} | {task} | {mode} | {settings} | {r['seed']} | {r['score']:.3f} | {details(r)} |")
+        scores.setdefault(group(r), []).append(r["score"])
     for (task, mode, critic, settings), values in scores.items():
         print(f"{task} {mode} {critic} {settings}: mean {np.mean(values):.3f} over {len(values)} seeds")
+
+
+def group(record: dict) -> tuple[str, str, str, str]:
+    """(task, mode, critic, settings) of a record: the runs that differ only by seed. Records from before
+    ``--mode`` are replay mode's."""
+    settings = json.dumps(record["overrides"], sort_keys=True) if record["overrides"] else ""
+    return record["task"], record.get("mode", "replay"), record["critic"], settings
 
 
 def details(record: dict) -> str:
