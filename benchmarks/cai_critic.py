@@ -24,6 +24,10 @@ here; if not, the rule of moving toward tried actions is. Not a shipped variant:
 step a transition, at the V critic's rate, toward r + γ (1 - done) Q(s', clip(A(s'))) (no target
 network, as in thesis mode), and the test is taken before that step, as CAI takes δ.
 
+``--trace-lambda`` (thesis mode, ``--critic state``) asks whether CAI's state value only propagates
+too slowly: V learns by TD(λ) with eligibility traces (:class:`TracedCAI`), while the actor's test stays
+the one-step δ > 0.
+
 Runs go one JSON line each to ``--out`` (a run already there is not run again).
 """
 
@@ -132,16 +136,68 @@ class QJudgedCAI(CAI):
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
 
 
+class TracedCAI(CAI):
+    """CAI whose thesis-mode critic learns by TD(λ) with accumulating eligibility traces, the actor's test
+    (the one-step δ > 0) and rule unchanged:
+
+        e ← γ λ e + ∂V(s)/∂θ_V,   θ_V ← θ_V + α δ e,   e ← 0 when an episode ends (terminated or truncated)
+
+    With λ = 0 it is CAI's TD(0) critic (eq. 3.4). One env, thesis mode. Build it from a CAI model with
+    :meth:`from_cai`, which keeps every setting and network of that model."""
+
+    trace_lambda: float = 0.0
+
+    @classmethod
+    def from_cai(cls, model: CAI, trace_lambda: float) -> "TracedCAI":
+        if not 0.0 <= trace_lambda < 1.0:
+            raise ValueError(f"trace_lambda={trace_lambda!r} is out of range: expected a number in [0, 1)")
+        if not model.online or model.n_envs != 1:
+            raise ValueError("TracedCAI needs thesis mode (online=True) and one env")
+        model.__class__ = cls
+        model.trace_lambda = float(trace_lambda)
+        model._traces = [th.zeros_like(parameter) for parameter in model._critic_params]
+        model._episode_ended = False
+        return model  # type: ignore[return-value]
+
+    def _store_transition(
+        self,
+        replay_buffer: Any,
+        buffer_action: np.ndarray,
+        new_obs: Any,
+        reward: np.ndarray,
+        dones: np.ndarray,
+        infos: list[dict[str, Any]],
+    ) -> None:
+        """CAI's, and whether this step ended the episode (the update that follows then clears the traces)."""
+        super()._store_transition(replay_buffer, buffer_action, new_obs, reward, dones, infos)
+        self._episode_ended = bool(dones[0])
+
+    def _online_critic_step(self, critic_cache: Any, both_values: th.Tensor, td_error: th.Tensor, lr: float) -> None:
+        gradient_of_value = th.zeros_like(both_values)
+        gradient_of_value[0] = 1.0  # ∂V(s)/∂θ_V: the first row, s (the second is s')
+        gradients = self._critic_form.backward(critic_cache, gradient_of_value)[0]
+        th._foreach_mul_(self._traces, self.gamma * self.trace_lambda)
+        th._foreach_add_(self._traces, gradients)
+        self._sgd_step(self._critic_params, tuple(self._traces), lr * float(td_error[0, 0]))
+        if self._episode_ended:
+            th._foreach_zero_(self._traces)
+
+
 # What each task's record keeps of the greedy policy: the obstacle task's split by the wall, tracking's catch-up.
 MEASURES = {OBSTACLE: anatomy, TRACKING: following}
 
 
-def run(critic: str, task: str, mode: str, seed: int, steps: int, overrides: dict[str, Any]) -> dict[str, Any]:
-    """Train CAI (the file's entry for ``task`` in ``mode``) with ``critic`` judging its actions; its record."""
+def run(
+    critic: str, task: str, mode: str, seed: int, steps: int, overrides: dict[str, Any], trace_lambda: float = 0.0
+) -> dict[str, Any]:
+    """Train CAI (the file's entry for ``task`` in ``mode``) with ``critic`` judging its actions; its record.
+    A ``trace_lambda`` above 0 gives the state-value critic TD(λ) (:class:`TracedCAI`, thesis mode)."""
     th.set_num_threads(1)
     model = build_model("CAI", task, seed, overrides or None, mode=mode)
     if critic == "action":
         model = QJudgedCAI.from_cai(model)
+    elif trace_lambda > 0:
+        model = TracedCAI.from_cai(model, trace_lambda)
     start = time.perf_counter()
     model.learn(steps)
     return {
@@ -151,6 +207,7 @@ def run(critic: str, task: str, mode: str, seed: int, steps: int, overrides: dic
         "seed": seed,
         "steps": steps,
         "overrides": overrides,
+        **({"trace_lambda": trace_lambda} if trace_lambda > 0 else {}),
         "seconds": time.perf_counter() - start,
         **MEASURES[task](model),
     }
@@ -163,12 +220,23 @@ def main() -> None:
     parser.add_argument("--mode", default="replay", choices=["thesis", "replay"], help="CAI's file and regime")
     parser.add_argument("--seeds", nargs="+", type=int, default=[101, 102, 103])
     parser.add_argument("--steps", type=int, default=100_000)
+    parser.add_argument(
+        "--trace-lambda",
+        nargs="+",
+        type=float,
+        default=[0.0],
+        help="thesis mode, --critic state: TD(λ) for V, each λ in [0, 1) (0: CAI's TD(0))",
+    )
     parser.add_argument("--set", nargs="*", default=[], help="overrides of the mode's file values as key=json")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results/cai-critic-ablation.jsonl"))
     args = parser.parse_args()
     if args.steps < 1:
         parser.error(f"--steps must be a positive number of training steps, got {args.steps}")
+    if any(not 0 <= value < 1 for value in args.trace_lambda):
+        parser.error(f"--trace-lambda takes numbers in [0, 1), got {args.trace_lambda}")
+    if any(args.trace_lambda) and (args.mode != "thesis" or args.critic != ["state"]):
+        parser.error("--trace-lambda above 0 needs --mode thesis and --critic state")
     overrides = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.set}
 
     def key(r: dict) -> tuple:
@@ -177,13 +245,17 @@ def main() -> None:
     done = {key(r) for r in load(args.out)}
     planned = {"task": args.task, "mode": args.mode, "steps": args.steps, "overrides": overrides}
     todo = [
-        (critic, seed)
+        (critic, seed, trace)
         for critic in args.critic
+        for trace in args.trace_lambda
         for seed in args.seeds
-        if key(planned | {"critic": critic, "seed": seed}) not in done
+        if key(planned | {"critic": critic, "seed": seed, "trace_lambda": trace}) not in done
     ]
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        futures = [pool.submit(run, critic, args.task, args.mode, seed, args.steps, overrides) for critic, seed in todo]
+        futures = [
+            pool.submit(run, critic, args.task, args.mode, seed, args.steps, overrides, trace)
+            for critic, seed, trace in todo
+        ]
         for future in as_completed(futures):
             record = future.result()
             append(args.out, record)
@@ -202,8 +274,10 @@ def main() -> None:
 
 def group(record: dict) -> tuple[str, str, str, str]:
     """(task, mode, critic, settings) of a record: the runs that differ only by seed. Records from before
-    ``--mode`` are replay mode's."""
+    ``--mode`` are replay mode's; a TD(λ) critic's λ (above 0) is one of its settings."""
     settings = json.dumps(record["overrides"], sort_keys=True) if record["overrides"] else ""
+    if record.get("trace_lambda", 0) > 0:
+        settings = f"{settings} λ={record['trace_lambda']:g}".strip()
     return record["task"], record.get("mode", "replay"), record["critic"], settings
 
 

@@ -625,3 +625,58 @@ def test_the_q_judged_ablation_steps_q_toward_its_td_target_in_thesis_mode():
     model.train(gradient_steps=1, batch_size=1)
     with th.no_grad():
         assert (target - model.q_net(pair)).abs().item() < error_before
+
+
+@pytest.mark.parametrize("episode_ended", [False, True])
+def test_the_traced_cai_ablation_steps_v_along_its_eligibility_trace(episode_ended):
+    """TD(λ): e ← γ λ e + ∂V(s)/∂θ, θ ← θ + α δ e, and e ← 0 when an episode ends; checked against
+    autograd's ∂V(s)/∂θ over two updates."""
+    import torch as th
+
+    from benchmarks.cai_critic import TracedCAI
+    from sb3_contcontrol import CAI
+
+    settings = {**CAI.presets["thesis"], "learning_rate": 0.05, "gamma": 0.9}
+    model = TracedCAI.from_cai(CAI("MlpPolicy", "ThesisTracking-v0", **settings, seed=0), trace_lambda=0.7)
+    model.learn(1)
+    th._foreach_zero_(model._traces)  # start from a fresh trace
+    params = model._critic_params
+    rng = np.random.default_rng(0)
+    states = rng.uniform(-1, 1, size=(3, 1, 4)).astype(np.float32)
+    rewards = (np.array([-1.0]), np.array([-2.0]))
+
+    def value_gradient(observation):
+        for parameter in params:
+            parameter.grad = None
+        with th.enable_grad():
+            model.critic(th.as_tensor(observation)).sum().backward()
+        return [parameter.grad.clone() for parameter in params]
+
+    def td_error(t):
+        with th.no_grad():
+            values = model.critic(th.as_tensor(np.concatenate((states[t], states[t + 1])))).ravel()
+        return float(rewards[t][0] + model.gamma * values[1] - values[0])
+
+    expected_trace = [th.zeros_like(parameter) for parameter in params]
+    for t in range(2):
+        gradient, delta = value_gradient(states[t]), td_error(t)
+        expected_trace = [model.gamma * 0.7 * e + g for e, g in zip(expected_trace, gradient, strict=True)]
+        expected = [(p + 0.05 * delta * e).detach() for p, e in zip(params, expected_trace, strict=True)]
+        model._online_transition = (states[t], np.zeros((1, 2), np.float32), rewards[t], states[t + 1], np.zeros(1))
+        model._episode_ended = episode_ended and t == 0
+        model.train(gradient_steps=1, batch_size=1)
+        for parameter, value in zip(params, expected, strict=True):
+            assert th.allclose(parameter, value, atol=1e-6)
+        if episode_ended and t == 0:
+            expected_trace = [th.zeros_like(e) for e in expected_trace]
+            assert all(not e.any() for e in model._traces)
+
+
+def test_the_traced_cai_ablation_refuses_replay_mode_and_lambdas_outside_0_1():
+    from benchmarks.cai_critic import TracedCAI
+    from sb3_contcontrol import CAI
+
+    with pytest.raises(ValueError, match="trace_lambda=1.0 is out of range"):
+        TracedCAI.from_cai(CAI("MlpPolicy", "ThesisTracking-v0", **CAI.presets["thesis"]), 1.0)
+    with pytest.raises(ValueError, match="thesis mode"):
+        TracedCAI.from_cai(CAI("MlpPolicy", "ThesisTracking-v0", **CAI.presets["replay"]), 0.5)

@@ -213,10 +213,8 @@ class CAI(ThesisOffPolicyAlgorithm):
         counts = self._actor_update_counts(td_values)
         repeats = int(counts.max())
         update_actor = repeats > 0 and self._draw_actor_update()
-        # Critic, TD(0) (eq. 3.4): θ_V ← θ_V + α δ ∂V(s)/∂θ_V (V(s') is the target: its rows get no gradient)
-        critic_grad = th.zeros_like(both_values)
-        critic_grad[:n] = td_error
-        self._sgd_step(self._critic_params, self._critic_form.backward(critic_cache, critic_grad)[0], critic_lr)
+        # Critic, TD(0) (eq. 3.4): θ_V ← θ_V + α δ ∂V(s)/∂θ_V
+        self._online_critic_step(critic_cache, both_values, td_error, critic_lr)
         for repeat in range(repeats if update_actor else 0):
             policy_actions, actor_cache = self._actor_form.forward(obs)
             # Actor, only where δ > 0: θ_A ← θ_A + β (a - A(s)) ∂A(s)/∂θ_A
@@ -228,6 +226,15 @@ class CAI(ThesisOffPolicyAlgorithm):
             mean_td_error = float(td_values[0]) if n == 1 else float(td_values.mean())
             updated_fraction = np.count_nonzero(counts) / n if update_actor else 0.0
             self._record_td_statistics(mean_td_error, updated_fraction, True)
+
+    def _online_critic_step(
+        self, critic_cache: Any, both_values: th.Tensor, td_error: th.Tensor, critic_lr: float
+    ) -> None:
+        """Thesis mode's critic step, TD(0): θ_V ← θ_V + α δ ∂V(s)/∂θ_V, from the forward pass over s and s'
+        stacked (V(s') is the target: its rows get no gradient)."""
+        critic_grad = th.zeros_like(both_values)
+        critic_grad[: td_error.shape[0]] = td_error
+        self._sgd_step(self._critic_params, self._critic_form.backward(critic_cache, critic_grad)[0], critic_lr)
 
     def _record_td_statistics(self, td_error: float, updated_fraction: float, mean: bool = False) -> None:
         """Log δ's mean, the fraction of samples that moved the actor and, with variance, var."""
