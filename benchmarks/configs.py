@@ -7,7 +7,9 @@ one top-level key per env id. Each method of the grid is one of those names; the
 is the grid's (passed to the model as an override, like the zoo's ``-params``).
 """
 
+import functools
 import hashlib
+import inspect
 import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -143,9 +145,57 @@ class RunSpec:
         return f"{self.task}/{self.label.replace(' ', '__')}__seed{self.seed}"
 
     def fingerprint(self) -> str:
-        """Changes when anything that shapes the run changes: a changed config is run again."""
+        """Changes when anything that shapes the run changes: a changed config is run again, and so is a
+        run whose method's constructor defaults changed (:func:`changed_defaults`)."""
         data = asdict(self)
+        changed = changed_defaults(self.method)
+        if changed:
+            data["changed_defaults"] = changed
         return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+# The constructor defaults of every method when fingerprints began to cover them (2026-12-19, session 25).
+# A fingerprint adds only the defaults that differ from these, so the runs saved before keep theirs, and a
+# later change of a default (in this package, or in an upgraded SB3) makes the runs it shapes stale.
+# Never edit the file: the runs made since a change would then be stale again, for nothing.
+FROZEN_DEFAULTS = Path(__file__).with_name("frozen-defaults.json")
+
+
+def constructor_defaults(method: str) -> dict[str, str]:
+    """What shapes a run of ``method`` beyond its file's entry, each as its repr: the keyword defaults of its
+    algorithm's constructors (its class's and its bases', the nearest first), ``algorithm.<name>``; those of
+    its ``MlpPolicy``, ``policy.<name>``; and the class's replay-mode units, ``replay_activation_fn``. Defaults
+    a constructor sets in its body are not here (the fingerprint tests, tests/test_fingerprints.py, see those)."""
+    from rl_zoo3.utils import ALGOS
+
+    from sb3_contcontrol.zoo import ALGORITHMS
+
+    algorithm = ALGORITHMS.get(zoo_algo(method)) or ALGOS[zoo_algo(method)]
+    found = {f"algorithm.{name}": value for name, value in _signature_defaults(algorithm).items()}
+    policy = algorithm.policy_aliases["MlpPolicy"]
+    found |= {f"policy.{name}": value for name, value in _signature_defaults(policy).items()}
+    if hasattr(algorithm, "replay_activation_fn"):
+        found["replay_activation_fn"] = repr(algorithm.replay_activation_fn)
+    return found
+
+
+def _signature_defaults(cls: type) -> dict[str, str]:
+    defaults: dict[str, str] = {}
+    for klass in cls.__mro__:
+        init = klass.__dict__.get("__init__")
+        if init is None:
+            continue
+        for name, parameter in inspect.signature(init).parameters.items():
+            if parameter.default is not inspect.Parameter.empty:
+                defaults.setdefault(name, repr(parameter.default))
+    return defaults
+
+
+@functools.cache
+def changed_defaults(method: str) -> dict[str, str]:
+    """The constructor defaults of ``method`` that differ from the frozen ones (``FROZEN_DEFAULTS``)."""
+    frozen = json.loads(FROZEN_DEFAULTS.read_text()).get(method, {})
+    return {name: value for name, value in constructor_defaults(method).items() if frozen.get(name) != value}
 
 
 def zoo_algo(method: str) -> str:

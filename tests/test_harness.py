@@ -185,6 +185,43 @@ def test_a_changed_configuration_is_run_again(tmp_path):
     assert not harness.finished(tmp_path, longer)
 
 
+@pytest.mark.parametrize(
+    ("owner", "name", "value"),
+    [("CAI", "improve_toward", "sampled"), ("ThesisOffPolicyAlgorithm", "exploration_std", 0.2)],
+)
+def test_a_changed_constructor_default_makes_the_saved_runs_stale(tmp_path, monkeypatch, owner, name, value):
+    """A default of the method's class or of a base class: its saved runs are stale once it changes; while the
+    defaults are the frozen ones, a run keeps the fingerprint it had before defaults were covered."""
+    import hashlib
+    import inspect
+    from dataclasses import asdict
+
+    from sb3_contcontrol import CAI
+    from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
+
+    frozen = tmp_path / "frozen.json"
+    frozen.write_text(json.dumps({"CAI": configs.constructor_defaults("CAI")}))
+    monkeypatch.setattr(configs, "FROZEN_DEFAULTS", frozen)
+    configs.changed_defaults.cache_clear()
+    (spec,) = build_grid(**{**TINY, "methods": ["CAI"], "seeds": 1, "steps": 200})
+    harness.run_grid([spec], tmp_path, jobs=1, progress=False)
+    plain = hashlib.sha256(json.dumps(asdict(spec), sort_keys=True, default=str).encode()).hexdigest()[:16]
+    assert spec.fingerprint() == plain and harness.finished(tmp_path, spec)
+
+    init = {"CAI": CAI, "ThesisOffPolicyAlgorithm": ThesisOffPolicyAlgorithm}[owner].__init__
+    names = [p.name for p in inspect.signature(init).parameters.values() if p.default is not inspect.Parameter.empty]
+    defaults = list(init.__defaults__)
+    defaults[names.index(name)] = value
+    monkeypatch.setattr(init, "__defaults__", tuple(defaults))
+    configs.changed_defaults.cache_clear()
+    try:
+        assert configs.changed_defaults("CAI") == {f"algorithm.{name}": repr(value)}
+        assert not harness.finished(tmp_path, spec)
+    finally:
+        monkeypatch.undo()
+        configs.changed_defaults.cache_clear()
+
+
 def test_env_wrapper_with_keywords_wraps_the_training_env():
     from dataclasses import replace
 
