@@ -104,19 +104,20 @@ def push_actor_out_of_range(model, bias=3.0):
 LINEAR = {"actor_output": "linear"}  # the thesis's actor, whose output can leave the action range
 
 
+@pytest.mark.parametrize("bound", [1.0, -1.0])
 @pytest.mark.parametrize("actor_gradient", ["raw", "clipped", "straight_through"])
-def test_actor_gradient_outside_the_range(actor_gradient):
+def test_actor_gradient_outside_the_range(actor_gradient, bound):
     model = online_model(
         ADHDP, learning_rate=0.02, actor_learning_rate=0.05, actor_gradient=actor_gradient, policy_kwargs=LINEAR
     )
-    push_actor_out_of_range(model)
+    push_actor_out_of_range(model, bias=1.5 * bound)  # inside ±2: a bound moved to ±2 would show
     actor_before = snapshot(model.actor)
     feed(model, S, A, 0.2, S_NEXT)
     model.train(1, 1)
     policy_action = actor_before(tensor(S))
-    assert float(policy_action.detach()) > 2.5
-    # ∂Q/∂a at A(s) itself (the thesis), at clip(A(s)) = 1 (straight through), or zero (clipped).
-    at = {"raw": policy_action.detach(), "straight_through": th.ones_like(policy_action)}.get(actor_gradient)
+    assert 1.25 < float(policy_action.detach()) * bound < 1.75
+    # ∂Q/∂a at A(s) itself (the thesis), at clip(A(s)) = ±1 (straight through), or zero (clipped).
+    at = {"raw": policy_action.detach(), "straight_through": th.full_like(policy_action, bound)}.get(actor_gradient)
     for before, after in zip(actor_before.parameters(), model.actor.parameters(), strict=True):
         if at is None:
             assert th.equal(after, before)
@@ -143,11 +144,12 @@ def test_bootstrap_action_is_clipped_in_the_target(bound):
     critic_step(model, critic_before, td_error, 0.02)
 
 
+@pytest.mark.parametrize("bound", [1.0, -1.0])
 @pytest.mark.parametrize("done", [True, False])
-def test_replay_mode_target_uses_the_target_networks_clips_and_stops_at_terminals(done):
+def test_replay_mode_target_uses_the_target_networks_clips_and_stops_at_terminals(done, bound):
     model = replay_model(ADHDP, [(S, A, 0.2, S_NEXT, done)], actor_update_probability=0.0, policy_kwargs=LINEAR)
     with th.no_grad():
-        output_layer(model.actor_target).bias.fill_(3.0)  # A_target(s') ≈ 3, clipped to 1 in the target
+        output_layer(model.actor_target).bias.fill_(3.0 * bound)  # A_target(s') ≈ ±3, clipped to ±1 in the target
     shift_parameters(model.critic_target, 0.3)
     with th.no_grad():
         next_q = float(model.critic_target(tensor(S_NEXT), model.actor_target(tensor(S_NEXT)).clamp(-1, 1)))
@@ -159,6 +161,33 @@ def test_replay_mode_target_uses_the_target_networks_clips_and_stops_at_terminal
     td_error = target - q(model, S, A)
     model.train(gradient_steps=1, batch_size=4)
     critic_step(model, critic_before, td_error, 0.05)
+
+
+def test_replay_mode_actor_ascends_q_of_its_own_action():
+    """Replay mode's actor step (SGD here) on -mean Q(s, A(s)): θ_A ← θ_A + β ∂Q(s, A(s))/∂θ_A, with the critic
+    as its own step left it (a minibatch of four copies of one transition: the mean is one sample's)."""
+    model = replay_model(ADHDP, [(S, A, 0.2, S_NEXT, False)], actor_learning_rate=0.05)
+    actor_before = snapshot(model.actor)
+    model.train(gradient_steps=1, batch_size=4)
+    q_value = model.critic(tensor(S), actor_before(tensor(S)))
+    grads = th.autograd.grad(q_value, list(actor_before.parameters()))
+    for before, grad, after in zip(actor_before.parameters(), grads, model.actor.parameters(), strict=True):
+        th.testing.assert_close(after, before + 0.05 * grad)
+    assert any(grad.abs().max() > 1e-4 for grad in grads)
+
+
+def test_replay_mode_target_networks_follow_by_polyak():
+    """After each gradient step both targets move a fraction τ toward their networks: θ' ← (1 - τ) θ' + τ θ."""
+    model = replay_model(ADHDP, [(S, A, 0.2, S_NEXT, False)], tau=0.25, actor_learning_rate=0.05)
+    shift_parameters(model.critic_target, 0.3)
+    shift_parameters(model.actor_target, 0.3)
+    targets_before = [snapshot(model.critic_target), snapshot(model.actor_target)]
+    model.train(gradient_steps=1, batch_size=4)
+    for before, network, target in zip(
+        targets_before, (model.critic, model.actor), (model.critic_target, model.actor_target), strict=True
+    ):
+        for old, new, moved in zip(before.parameters(), network.parameters(), target.parameters(), strict=True):
+            th.testing.assert_close(moved, 0.75 * old + 0.25 * new)
 
 
 def test_the_actor_output_is_tanh_by_default_and_linear_by_name():

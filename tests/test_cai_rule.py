@@ -5,7 +5,17 @@ import math
 import numpy as np
 import pytest
 import torch as th
-from helpers import discount_samples, feed, online_model, parameters, replay_model, shift_parameters, snapshot, tensor
+from helpers import (
+    discount_samples,
+    feed,
+    online_model,
+    output_layer,
+    parameters,
+    replay_model,
+    shift_parameters,
+    snapshot,
+    tensor,
+)
 from stable_baselines3.common.logger import configure
 
 from sb3_contcontrol import CAI
@@ -128,11 +138,19 @@ def test_minibatch_weights_are_the_repeat_counts():
     np.testing.assert_array_equal(plain._actor_update_counts(td_error), [0, 0, 1, 1])
 
 
-@pytest.mark.parametrize("reward, moves", [(-10.0, False), (10.0, True)])
-def test_replay_mode_actor_moves_only_on_positive_td_error(reward, moves):
-    """A buffer holding one transition: the minibatch is that transition, with δ of the reward's sign."""
-    model = CAI("MlpPolicy", "ThesisCartPole-v0", buffer_size=1, batch_size=4, learning_starts=0, seed=0)
+@pytest.mark.parametrize("td_error", [-0.5, 0.5])
+def test_replay_mode_actor_moves_only_on_positive_td_error(td_error):
+    """A buffer holding one transition: the minibatch is that transition, its reward chosen for δ = ±0.5
+    = r + γ V'(s') - V(s), with the values near 5 (so the sign of δ is not that of the reward or the target)."""
+    model = CAI("MlpPolicy", "ThesisCartPole-v0", buffer_size=1, batch_size=4, learning_starts=0, n_steps=1, seed=0)
     model.set_logger(configure(None, []))
+    with th.no_grad():
+        for critic in (model.critic, model.critic_target):
+            output_layer(critic).bias.add_(5.0)
+        value, next_value = float(model.critic(tensor(S))), float(model.critic_target(tensor(S_NEXT)))
+    assert value > 4 and next_value > 4
+    reward = td_error - model.gamma * next_value + value
+    moves = td_error > 0
     model.replay_buffer.add(
         np.array([S], dtype=np.float32),
         np.array([S_NEXT], dtype=np.float32),
@@ -177,6 +195,18 @@ def test_replay_mode_target_uses_the_target_network_the_samples_discount_and_sto
     # SGD on ½ mean (V(s) - target)² over four copies of one transition: θ + α (target - V(s)) ∂V/∂θ.
     for before, grad, after in zip(critic_before.parameters(), grads, model.critic.parameters(), strict=True):
         th.testing.assert_close(after, before + 0.05 * (target - float(value.detach())) * grad)
+
+
+def test_replay_mode_target_critic_follows_by_polyak():
+    """After each gradient step the target critic moves a fraction τ toward the critic: θ' ← (1 - τ) θ' + τ θ."""
+    model = replay_model(CAI, [(S, A, 0.2, S_NEXT, False)], tau=0.25)
+    shift_parameters(model.critic_target, 0.3)
+    before = snapshot(model.critic_target)
+    model.train(gradient_steps=1, batch_size=4)
+    for old, new, moved in zip(
+        before.parameters(), model.critic.parameters(), model.critic_target.parameters(), strict=True
+    ):
+        th.testing.assert_close(moved, 0.75 * old + 0.25 * new)
 
 
 @pytest.mark.parametrize("improve_toward", ["executed", "sampled"])
