@@ -142,7 +142,17 @@ def test_minibatch_weights_are_the_repeat_counts():
 def test_replay_mode_actor_moves_only_on_positive_td_error(td_error):
     """A buffer holding one transition: the minibatch is that transition, its reward chosen for δ = ±0.5
     = r + γ V'(s') - V(s), with the values near 5 (so the sign of δ is not that of the reward or the target)."""
-    model = CAI("MlpPolicy", "ThesisCartPole-v0", buffer_size=1, batch_size=4, learning_starts=0, n_steps=1, seed=0)
+    sgd = {"optimizer_class": th.optim.SGD}  # one step: θ - β ∇loss exactly
+    model = CAI(
+        "MlpPolicy",
+        "ThesisCartPole-v0",
+        learning_rate=0.05,
+        buffer_size=1,
+        learning_starts=0,
+        n_steps=1,
+        policy_kwargs=sgd,
+        seed=0,
+    )
     model.set_logger(configure(None, []))
     with th.no_grad():
         for critic in (model.critic, model.critic_target):
@@ -159,15 +169,17 @@ def test_replay_mode_actor_moves_only_on_positive_td_error(td_error):
         np.array([False]),
         [{}],
     )
-    with th.no_grad():
-        distance_before = float((model.actor(tensor(S)) - tensor(A)).abs())
-    actor_before = parameters(model.actor)
+    actor_before = snapshot(model.actor)
     model.train(gradient_steps=1, batch_size=4)
-    changed = any(not th.equal(b, a) for b, a in zip(actor_before, model.actor.parameters(), strict=True))
-    assert changed == moves
-    if moves:
-        with th.no_grad():
-            assert float((model.actor(tensor(S)) - tensor(A)).abs()) < distance_before
+    if not moves:
+        for before, after in zip(actor_before.parameters(), model.actor.parameters(), strict=True):
+            assert th.equal(before, after)
+        return
+    # ½ mean |A(s) - a|² over four copies of one transition: θ_A + β (a - A(s)) ∂A(s)/∂θ_A.
+    policy_action = actor_before(tensor(S))
+    grads = th.autograd.grad(policy_action, list(actor_before.parameters()), grad_outputs=tensor(A) - policy_action)
+    for before, grad, after in zip(actor_before.parameters(), grads, model.actor.parameters(), strict=True):
+        th.testing.assert_close(after, before + 0.05 * grad)
 
 
 def test_variance_count_is_taken_from_the_updated_variance():

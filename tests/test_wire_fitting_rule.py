@@ -209,3 +209,15 @@ def test_replay_mode_target_uses_the_target_network_the_samples_discount_and_sto
     # SGD on ½ mean (target - Q(s, a))² over four copies of one transition: θ + α (target - Q(s, a)) ∂Q/∂θ.
     for old, grad, new in zip(before.parameters(), grads, model.q_net.parameters(), strict=True):
         th.testing.assert_close(new, old + 0.05 * (target - float(q_before.detach())) * grad)
+
+
+def test_replay_mode_target_network_follows_by_polyak():
+    """After each gradient step the target wire network moves a fraction τ toward the online one."""
+    model = replay_model(WireFitting, [(S, A, 0.3, S_NEXT, False)], tau=0.25)
+    shift_parameters(model.q_net_target, 0.3)
+    before = snapshot(model.q_net_target)
+    model.train(gradient_steps=1, batch_size=4)
+    for old, new, moved in zip(
+        before.parameters(), model.q_net.parameters(), model.q_net_target.parameters(), strict=True
+    ):
+        th.testing.assert_close(moved, 0.75 * old + 0.25 * new)
