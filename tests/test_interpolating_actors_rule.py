@@ -4,7 +4,7 @@ and the plain gradient rule (eq. 3.6), checked against the thesis's closed forms
 import numpy as np
 import pytest
 import torch as th
-from helpers import feed, online_model, snapshot, tensor
+from helpers import feed, online_model, replay_model, snapshot, tensor
 
 from sb3_contcontrol import InterpolatingActors
 
@@ -58,14 +58,30 @@ def dq_da(critic, obs, action):
     return float(grad)
 
 
-def one_update(weight_function, rule, beta):
-    """Train a linear-actor model on one transition; return the layer, its parameters before, and the
-    thesis's quantities at s written out by hand: y = W s + b, f(y), f'(y), v, A, and ∂Q/∂A."""
-    model = linear_model(weight_function, rule=rule, learning_rate=0.01, actor_learning_rate=beta)
+def one_update(weight_function, rule, beta, mode="thesis"):
+    """Train a linear-actor model on one transition (thesis mode, or replay mode with plain SGD on a
+    buffer holding only it); return the layer, its parameters before, and the thesis's quantities at s
+    written out by hand: y = W s + b, f(y), f'(y), v, A, and ∂Q/∂A."""
+    if mode == "thesis":
+        model = linear_model(weight_function, rule=rule, learning_rate=0.01, actor_learning_rate=beta)
+        feed(model, S, A, 0.5, S_NEXT)
+    else:
+        policy_kwargs = {
+            "interpolation_points": 3,
+            "weight_function": weight_function,
+            "net_arch": {"pi": [], "qf": [16]},
+        }
+        model = replay_model(
+            InterpolatingActors,
+            [(S, A, 0.5, S_NEXT, False)],
+            learning_rate=0.01,
+            actor_learning_rate=beta,
+            actor_rule=rule,
+            policy_kwargs=policy_kwargs,
+        )
     (layer,) = [m for m in model.actor.mu if isinstance(m, th.nn.Linear)]
     w_before, b_before = layer.weight.detach().double().clone(), layer.bias.detach().double().clone()
-    feed(model, S, A, 0.5, S_NEXT)
-    model.train(1, 1)
+    model.train(1, 1 if mode == "thesis" else 4)
     s = th.tensor(S, dtype=th.float64)
     y = w_before @ s + b_before
     f = th.exp(y) if weight_function == "exp" else y**2
@@ -82,11 +98,12 @@ def assert_step(layer, w_before, b_before, s, step):
     assert float(step.abs().max()) > 1e-5
 
 
+@pytest.mark.parametrize("mode", ["thesis", "replay"])
 @pytest.mark.parametrize("weight_function", ["exp", "square"])
-def test_normalized_rule_equals_the_closed_form_of_eq_3_7(weight_function):
+def test_normalized_rule_equals_the_closed_form_of_eq_3_7(weight_function, mode):
     beta = 0.1
     model, layer, w_before, b_before, s, f, f_prime, v, action, gradient = one_update(
-        weight_function, "normalized", beta
+        weight_function, "normalized", beta, mode
     )
     # target_j = f(y_j) + ∂Q/∂f(y_j), with ∂Q/∂f(y_j) = ∂Q/∂A (v_j - A) / Σ f; scaled to sum 1.
     target = (f + gradient * (v - action) / f.sum()).clamp_min(model.min_target)
@@ -94,10 +111,13 @@ def test_normalized_rule_equals_the_closed_form_of_eq_3_7(weight_function):
     assert_step(layer, w_before, b_before, s, beta * (scaled - f) * f_prime)
 
 
+@pytest.mark.parametrize("mode", ["thesis", "replay"])
 @pytest.mark.parametrize("weight_function", ["exp", "square"])
-def test_gradient_rule_equals_the_closed_form_of_eq_3_6(weight_function):
+def test_gradient_rule_equals_the_closed_form_of_eq_3_6(weight_function, mode):
     beta = 0.1
-    _, layer, w_before, b_before, s, f, f_prime, v, action, gradient = one_update(weight_function, "gradient", beta)
+    _, layer, w_before, b_before, s, f, f_prime, v, action, gradient = one_update(
+        weight_function, "gradient", beta, mode
+    )
     # eq. 3.6: ∂Q/∂y_i = ∂Q/∂A · f'(y_i) (v_i - A) / Σ_j f(y_j)
     assert_step(layer, w_before, b_before, s, beta * gradient * f_prime * (v - action) / f.sum())
 
