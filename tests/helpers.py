@@ -87,3 +87,15 @@ def shift_parameters(module, amount):
 def output_layer(module):
     """The last linear layer of a network."""
     return [m for m in module.modules() if isinstance(m, th.nn.Linear)][-1]
+
+
+def assert_polyak_step(model, pairs, tau):
+    """Train ``model`` one gradient step and check θ' ← (1 - τ) θ' + τ θ for each (network, target) of ``pairs``
+    (the targets first moved away from their networks, so that the step shows)."""
+    for _, target in pairs:
+        shift_parameters(target, 0.3)
+    before = [snapshot(target) for _, target in pairs]
+    model.train(gradient_steps=1, batch_size=4)
+    for old_target, (network, target) in zip(before, pairs, strict=True):
+        for old, new, moved in zip(old_target.parameters(), network.parameters(), target.parameters(), strict=True):
+            th.testing.assert_close(moved, (1 - tau) * old + tau * new)

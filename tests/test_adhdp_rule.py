@@ -3,7 +3,17 @@
 import numpy as np
 import pytest
 import torch as th
-from helpers import discount_samples, feed, online_model, output_layer, replay_model, shift_parameters, snapshot, tensor
+from helpers import (
+    assert_polyak_step,
+    discount_samples,
+    feed,
+    online_model,
+    output_layer,
+    replay_model,
+    shift_parameters,
+    snapshot,
+    tensor,
+)
 
 from sb3_contcontrol import ADHDP, CAI
 
@@ -177,17 +187,9 @@ def test_replay_mode_actor_ascends_q_of_its_own_action():
 
 
 def test_replay_mode_target_networks_follow_by_polyak():
-    """After each gradient step both targets move a fraction τ toward their networks: θ' ← (1 - τ) θ' + τ θ."""
+    """After each gradient step both targets move a fraction τ toward their networks."""
     model = replay_model(ADHDP, [(S, A, 0.2, S_NEXT, False)], tau=0.25, actor_learning_rate=0.05)
-    shift_parameters(model.critic_target, 0.3)
-    shift_parameters(model.actor_target, 0.3)
-    targets_before = [snapshot(model.critic_target), snapshot(model.actor_target)]
-    model.train(gradient_steps=1, batch_size=4)
-    for before, network, target in zip(
-        targets_before, (model.critic, model.actor), (model.critic_target, model.actor_target), strict=True
-    ):
-        for old, new, moved in zip(before.parameters(), network.parameters(), target.parameters(), strict=True):
-            th.testing.assert_close(moved, 0.75 * old + 0.25 * new)
+    assert_polyak_step(model, [(model.critic, model.critic_target), (model.actor, model.actor_target)], 0.25)
 
 
 def test_the_actor_output_is_tanh_by_default_and_linear_by_name():

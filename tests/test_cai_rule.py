@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import torch as th
 from helpers import (
+    assert_polyak_step,
     discount_samples,
     feed,
     online_model,
@@ -210,15 +211,9 @@ def test_replay_mode_target_uses_the_target_network_the_samples_discount_and_sto
 
 
 def test_replay_mode_target_critic_follows_by_polyak():
-    """After each gradient step the target critic moves a fraction τ toward the critic: θ' ← (1 - τ) θ' + τ θ."""
+    """After each gradient step the target critic moves a fraction τ toward the critic."""
     model = replay_model(CAI, [(S, A, 0.2, S_NEXT, False)], tau=0.25)
-    shift_parameters(model.critic_target, 0.3)
-    before = snapshot(model.critic_target)
-    model.train(gradient_steps=1, batch_size=4)
-    for old, new, moved in zip(
-        before.parameters(), model.critic.parameters(), model.critic_target.parameters(), strict=True
-    ):
-        th.testing.assert_close(moved, 0.75 * old + 0.25 * new)
+    assert_polyak_step(model, [(model.critic, model.critic_target)], 0.25)
 
 
 @pytest.mark.parametrize("improve_toward", ["executed", "sampled"])

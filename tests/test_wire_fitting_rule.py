@@ -4,7 +4,16 @@ the interpolation's shape, the greedy action and the thesis-mode update."""
 import numpy as np
 import pytest
 import torch as th
-from helpers import discount_samples, feed, online_model, replay_model, shift_parameters, snapshot, tensor
+from helpers import (
+    assert_polyak_step,
+    discount_samples,
+    feed,
+    online_model,
+    replay_model,
+    shift_parameters,
+    snapshot,
+    tensor,
+)
 
 from sb3_contcontrol import WireFitting
 from sb3_contcontrol.wire_fitting import wire_interpolation
@@ -214,10 +223,4 @@ def test_replay_mode_target_uses_the_target_network_the_samples_discount_and_sto
 def test_replay_mode_target_network_follows_by_polyak():
     """After each gradient step the target wire network moves a fraction τ toward the online one."""
     model = replay_model(WireFitting, [(S, A, 0.3, S_NEXT, False)], tau=0.25)
-    shift_parameters(model.q_net_target, 0.3)
-    before = snapshot(model.q_net_target)
-    model.train(gradient_steps=1, batch_size=4)
-    for old, new, moved in zip(
-        before.parameters(), model.q_net.parameters(), model.q_net_target.parameters(), strict=True
-    ):
-        th.testing.assert_close(moved, 0.75 * old + 0.25 * new)
+    assert_polyak_step(model, [(model.q_net, model.q_net_target)], 0.25)
