@@ -28,7 +28,9 @@ network, as in thesis mode), and the test is taken before that step, as CAI take
 too slowly: V learns by TD(λ) with eligibility traces (:class:`TracedCAI`), while the actor's test stays
 the one-step δ > 0.
 
-Runs go one JSON line each to ``--out`` (a run already there is not run again).
+Runs go one JSON line each to ``--out``, with the settings they used (the file's entry with the
+``--set`` overrides); a run already there with the same settings is not run again, so a changed
+hyperparameter file runs again instead of reusing the records of the old one.
 """
 
 import argparse
@@ -45,7 +47,7 @@ from stable_baselines3.common.utils import polyak_update, update_learning_rate
 from torch import nn
 from torch.nn import functional as F
 
-from benchmarks.learning import append, build_model, load
+from benchmarks.learning import append, build_model, load, recorded_entry
 from benchmarks.obstacle import TASK as OBSTACLE
 from benchmarks.obstacle import anatomy
 from benchmarks.tracking import TASK as TRACKING
@@ -67,10 +69,13 @@ class QJudgedCAI(CAI):
         return model  # type: ignore[return-value]
 
     def _setup_action_value_critic(self) -> None:
-        """Q(s, a): the V critic's hidden layers and activation, the actions beside the observation."""
+        """Q(s, a): the V critic's hidden layers and activation, the actions beside the observation; in
+        replay mode also its Polyak target and Adam optimiser."""
         net_arch, activation_fn = self.policy.critic_net_arch, self.policy.activation_fn
         inputs = int(self.observation_space.shape[0] + self.action_space.shape[0])
         self.q_net = nn.Sequential(*create_mlp(inputs, 1, net_arch, activation_fn)).to(self.device)
+        if self.online:  # thesis mode: plain SGD on q_net itself, no target and no optimiser
+            return
         self.q_target = nn.Sequential(*create_mlp(inputs, 1, net_arch, activation_fn)).to(self.device)
         self.q_target.load_state_dict(self.q_net.state_dict())
         self.q_optimizer = th.optim.Adam(self.q_net.parameters(), lr=self.lr_schedule(1.0))
@@ -207,6 +212,7 @@ def run(
         "seed": seed,
         "steps": steps,
         "overrides": overrides,
+        "settings": recorded_entry("CAI", task, overrides, mode),
         **({"trace_lambda": trace_lambda} if trace_lambda > 0 else {}),
         "seconds": time.perf_counter() - start,
         **MEASURES[task](model),
@@ -239,18 +245,9 @@ def main() -> None:
         parser.error("--trace-lambda above 0 needs --mode thesis and --critic state")
     overrides = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.set}
 
-    def key(r: dict) -> tuple:
-        return (*group(r), r["seed"], r["steps"])
-
-    done = {key(r) for r in load(args.out)}
-    planned = {"task": args.task, "mode": args.mode, "steps": args.steps, "overrides": overrides}
-    todo = [
-        (critic, seed, trace)
-        for critic in args.critic
-        for trace in args.trace_lambda
-        for seed in args.seeds
-        if key(planned | {"critic": critic, "seed": seed, "trace_lambda": trace}) not in done
-    ]
+    todo = runs_to_do(
+        load(args.out), args.critic, args.seeds, args.trace_lambda, args.task, args.mode, args.steps, overrides
+    )
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
         futures = [
             pool.submit(run, critic, args.task, args.mode, seed, args.steps, overrides, trace)
@@ -270,6 +267,39 @@ def main() -> None:
         scores.setdefault(group(r), []).append(r["score"])
     for (task, mode, critic, settings), values in scores.items():
         print(f"{task} {mode} {critic} {settings}: mean {np.mean(values):.3f} over {len(values)} seeds")
+
+
+def key(record: dict) -> tuple:
+    """A run's identity: a run is redone when any of these differ (records from before ``settings`` lack it)."""
+    return (*group(record), record["seed"], record["steps"], json.dumps(record.get("settings"), sort_keys=True))
+
+
+def runs_to_do(
+    records: list[dict],
+    critics: list[str],
+    seeds: list[int],
+    trace_lambdas: list[float],
+    task: str,
+    mode: str,
+    steps: int,
+    overrides: dict[str, Any],
+) -> list[tuple[str, int, float]]:
+    """The (critic, seed, λ) runs not yet among ``records`` with the settings the files give them now."""
+    done = {key(r) for r in records}
+    planned = {
+        "task": task,
+        "mode": mode,
+        "steps": steps,
+        "overrides": overrides,
+        "settings": recorded_entry("CAI", task, overrides, mode),
+    }
+    return [
+        (critic, seed, trace)
+        for critic in critics
+        for trace in trace_lambdas
+        for seed in seeds
+        if key(planned | {"critic": critic, "seed": seed, "trace_lambda": trace}) not in done
+    ]
 
 
 def group(record: dict) -> tuple[str, str, str, str]:

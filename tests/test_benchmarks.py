@@ -629,6 +629,7 @@ def test_the_q_judged_ablation_steps_q_toward_its_td_target_in_thesis_mode():
     from sb3_contcontrol import CAI
 
     model = QJudgedCAI.from_cai(CAI("MlpPolicy", "ThesisTracking-v0", **CAI.presets["thesis"], seed=0))
+    assert not hasattr(model, "q_target")  # online: Q bootstraps from itself, no unused target net drawn
     model.learn(1)
     observation, next_observation = np.zeros((1, 4), np.float32), np.full((1, 4), 0.5, np.float32)
     action = np.array([[0.4, -0.2]], np.float32)
@@ -641,6 +642,29 @@ def test_the_q_judged_ablation_steps_q_toward_its_td_target_in_thesis_mode():
     model.train(gradient_steps=1, batch_size=1)
     with th.no_grad():
         assert (target - model.q_net(pair)).abs().item() < error_before
+
+
+def test_the_critic_ablation_runs_again_a_record_made_with_other_file_settings():
+    """A record counts as done only with the settings the files give the run now: a changed
+    hyperparameter file (here: its gamma) means the run is made again, not read from the old record."""
+    from benchmarks.cai_critic import runs_to_do
+    from benchmarks.learning import recorded_entry
+
+    task = "ThesisTrackingObstacle-v0"
+    record = {
+        "critic": "state",
+        "task": task,
+        "mode": "thesis",
+        "seed": 101,
+        "steps": 100,
+        "overrides": {},
+        "settings": recorded_entry("CAI", task, {}, "thesis"),
+    }
+    plan = (["state"], [101, 102], [0.0], task, "thesis", 100, {})
+    assert runs_to_do([record], *plan) == [("state", 102, 0.0)]
+    older_file = record | {"settings": {**record["settings"], "gamma": 0.5}}
+    assert runs_to_do([older_file], *plan) == [("state", 101, 0.0), ("state", 102, 0.0)]
+    assert runs_to_do([record], ["action"], [101], [0.0], task, "thesis", 100, {}) == [("action", 101, 0.0)]
 
 
 @pytest.mark.parametrize("episode_ended", [False, True])
