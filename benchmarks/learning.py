@@ -37,6 +37,11 @@ def entry(method: str, env_id: str, overrides: dict | None = None, mode: str = "
     return {**load_entry(config_path(method, mode), env_id), **(overrides or {})}
 
 
+def recorded_entry(method: str, env_id: str, overrides: dict | None = None, mode: str = "thesis") -> dict[str, Any]:
+    """:func:`entry` as a record holds it (JSON: anything else as its string), the ``settings`` of a run."""
+    return json.loads(json.dumps(entry(method, env_id, overrides, mode), default=str))
+
+
 def build_model(
     method: str, env_id: str, seed: int, overrides: dict[str, Any] | None = None, mode: str = "thesis"
 ) -> Any:
@@ -97,7 +102,7 @@ def run_one(
         "steps": steps,
         "mode": mode if method in THESIS_METHODS else None,
         "overrides": overrides or {},
-        "settings": json.loads(json.dumps(entry(method, env_id, overrides, mode), default=str)),
+        "settings": recorded_entry(method, env_id, overrides, mode),
         "failed": failure,
         "final_score": float(np.mean(final_scores)) if final_scores else float("nan"),
         "final_scores": final_scores,
@@ -122,7 +127,7 @@ def key(record: dict) -> tuple:
 
 def planned_key(method: str, task: str, seed: int, steps: int, mode: str, overrides: dict | None) -> tuple:
     """The :func:`key` that the record of this run will have."""
-    settings = json.loads(json.dumps(entry(method, task, overrides, mode), default=str))
+    settings = recorded_entry(method, task, overrides, mode)
     mode_recorded = mode if method in THESIS_METHODS else None
     return key(
         {"method": method, "task": task, "seed": seed, "steps": steps, "mode": mode_recorded,
