@@ -49,6 +49,10 @@ def test_unbounded_action_space_is_refused(algorithm):
         ({"learning_rate": -1.0}, "learning_rate"),
         ({"tau": 0.0}, "tau"),
         ({"tau": 2.0}, "tau"),
+        ({"batch_size": 0}, "batch_size"),  # SB3 would train on empty minibatches
+        ({"batch_size": 32.0}, "batch_size"),
+        ({"buffer_size": 0}, "buffer_size"),  # SB3 would silently keep one transition
+        ({"learning_starts": -1}, "learning_starts"),
         ({"policy_kwargs": {"use_target_networks": True}}, "use_target_networks"),
         ({"policy_kwargs": {"net_arch": {"pi": [8]}}}, "net_arch"),
     ],
