@@ -221,17 +221,16 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
                 f"exploration_center={exploration_center!r} is unknown: expected one of {EXPLORATION_CENTERS}"
             )
         exploration_std = parse_exploration_std(exploration_std)
-        if not (isinstance(n_steps, int) and not isinstance(n_steps, bool) and n_steps >= 1):
-            raise ValueError(f"n_steps={n_steps!r} is out of range: expected an integer >= 1")
-        if online and n_steps != 1:
-            raise ValueError(f"n_steps={n_steps!r} needs replay mode: thesis mode (online=True) takes n_steps=1 only")
         for name, value, least in (
+            ("n_steps", n_steps, 1),
             ("buffer_size", buffer_size, 1),
             ("batch_size", batch_size, 1),
             ("learning_starts", learning_starts, 0),
         ):
             if not (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= least):
                 raise ValueError(f"{name}={value!r} is out of range: expected an integer >= {least}")
+        if online and n_steps != 1:
+            raise ValueError(f"n_steps={n_steps!r} needs replay mode: thesis mode (online=True) takes n_steps=1 only")
         for name, value in (
             ("exploration_initial_eps", exploration_initial_eps),
             ("exploration_final_eps", exploration_final_eps),
