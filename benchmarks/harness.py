@@ -8,7 +8,7 @@ Suites (``benchmarks.configs.SUITES``): ``quick`` (the seven methods with Gaussi
 in thesis mode and DDPG and TD3, on the thesis's three tasks, 3 seeds, 10,000 steps),
 ``thesis`` (both explorations and both modes, 10 seeds, each task's ``n_timesteps``) and
 ``full`` (also Pendulum-v1 and MountainCarContinuous-v0). Hyperparameters come from the YAML
-files in ``benchmarks/hyperparams/`` (rl-zoo3's format) and are checked, by building every
+files the package ships, ``sb3_contcontrol/hyperparams/`` (rl-zoo3's format), and are checked, by building every
 model once, before any run starts.
 
 Each run is one process at a time (``--jobs`` at once, the number of cores by default; torch
