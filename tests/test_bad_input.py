@@ -55,6 +55,10 @@ def test_unbounded_action_space_is_refused(algorithm):
         ({"learning_starts": -1}, "learning_starts"),
         ({"policy_kwargs": {"use_target_networks": True}}, "use_target_networks"),
         ({"policy_kwargs": {"net_arch": {"pi": [8]}}}, "net_arch"),
+        ({"policy_kwargs": {"net_arch": "64"}}, "net_arch"),  # torch would fail on it, naming nothing
+        ({"policy_kwargs": {"net_arch": [64, 0]}}, "net_arch"),
+        ({"train_freq": 0}, "train_freq"),  # SB3 fails on it only in learn(), with a bare assertion
+        ({"gradient_steps": 1.5}, "gradient_steps"),  # SB3 would fail in train()
     ],
 )
 def test_out_of_range_hyperparameters(algorithm, kwargs, name):
@@ -68,11 +72,27 @@ def test_out_of_range_hyperparameters(algorithm, kwargs, name):
     [
         ({"actor_update_probability": 1.5}, "actor_update_probability"),
         ({"actor_learning_rate": 0.0}, "actor_learning_rate"),
+        ({"policy_kwargs": {"net_arch": {"pi": [64, -1], "vf": [64], "qf": [64]}}}, r"net_arch\['pi'\]"),
     ],
 )
 def test_out_of_range_actor_hyperparameters(algorithm, kwargs, name):
     with pytest.raises(ValueError, match=name):
         algorithm("MlpPolicy", "ThesisCartPole-v0", **kwargs)
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_numpy_integers_and_tuples_are_taken_as_python_values(algorithm):
+    """What the checks accept reaches SB3 in the form SB3 needs: it refuses a NumPy train_freq itself."""
+    model = algorithm(
+        "MlpPolicy",
+        "ThesisCartPole-v0",
+        train_freq=np.int64(2),
+        gradient_steps=np.int64(3),
+        policy_kwargs={"net_arch": (np.int64(16),)},
+    )
+    assert model.train_freq.frequency == 2 and type(model.train_freq.frequency) is int
+    assert model.gradient_steps == 3 and type(model.gradient_steps) is int
+    assert model.train_freq.unit.value == "step"
 
 
 @pytest.mark.parametrize(

@@ -92,6 +92,24 @@ def parse_actor_update_probability(value: float | str | Schedule) -> float | Sch
     return value
 
 
+def _is_integer(value: Any) -> bool:
+    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+
+
+def check_train_freq(train_freq: Any, gradient_steps: Any) -> tuple[int | tuple[int, str], int]:
+    """Refuse at the constructor what SB3 takes there and fails on only in ``learn()``: ``train_freq`` an
+    integer >= 1 or a tuple (integer >= 1, "step" or "episode"); ``gradient_steps`` an integer >= -1 (-1: as
+    many as the steps collected, 0: no update, as in SB3). Returns both with Python integers, which SB3 needs."""
+    frequency, unit = train_freq if isinstance(train_freq, tuple) and len(train_freq) == 2 else (train_freq, "step")
+    if not (_is_integer(frequency) and frequency >= 1 and unit in ("step", "episode")):
+        raise ValueError(
+            f"train_freq={train_freq!r} is out of range: expected an integer >= 1 or (integer >= 1, 'step' | 'episode')"
+        )
+    if not (_is_integer(gradient_steps) and gradient_steps >= -1):
+        raise ValueError(f"gradient_steps={gradient_steps!r} is out of range: expected an integer >= -1")
+    return ((int(frequency), unit) if isinstance(train_freq, tuple) else int(frequency)), int(gradient_steps)
+
+
 def plain_n_steps(n_steps: int | None, online: bool) -> int:
     """``n_steps`` as given, or for None (ADHDP's and CAI's default) 1 in thesis mode, the thesis's
     one-step target and the only one it takes, and :data:`REPLAY_N_STEPS` in replay mode."""
@@ -227,8 +245,9 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             ("batch_size", batch_size, 1),
             ("learning_starts", learning_starts, 0),
         ):
-            if not (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= least):
+            if not (_is_integer(value) and value >= least):
                 raise ValueError(f"{name}={value!r} is out of range: expected an integer >= {least}")
+        train_freq, gradient_steps = check_train_freq(train_freq, gradient_steps)
         if online and n_steps != 1:
             raise ValueError(f"n_steps={n_steps!r} needs replay mode: thesis mode (online=True) takes n_steps=1 only")
         for name, value in (

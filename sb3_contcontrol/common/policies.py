@@ -3,6 +3,7 @@ that holds an actor, a critic and (optionally) their target copies."""
 
 from typing import Any
 
+import numpy as np
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.policies import BaseModel, BasePolicy
@@ -149,6 +150,17 @@ class ActionValueCritic(Critic):
         return self.value_net(th.cat((features, actions), dim=1))
 
 
+def hidden_sizes(value: Any, name: str = "net_arch") -> list[int]:
+    """``value`` as a list of hidden layer sizes, or a ValueError naming ``name``: a list (or tuple) of
+    integers >= 1, possibly empty (no hidden layer)."""
+    if not (
+        isinstance(value, (list, tuple))
+        and all(isinstance(size, (int, np.integer)) and not isinstance(size, bool) and size >= 1 for size in value)
+    ):
+        raise ValueError(f"{name}={value!r} is not a list of hidden layer sizes: expected integers >= 1, e.g. [64, 64]")
+    return [int(size) for size in value]
+
+
 def split_net_arch(net_arch: list[int] | dict[str, list[int]] | None, critic_key: str) -> tuple[list[int], list[int]]:
     """Hidden sizes (actor, critic) from a list (both the same) or a dict with ``pi`` and ``critic_key``."""
     if net_arch is None:
@@ -157,8 +169,11 @@ def split_net_arch(net_arch: list[int] | dict[str, list[int]] | None, critic_key
         missing = {"pi", critic_key} - set(net_arch)
         if missing:
             raise ValueError(f"net_arch={net_arch!r} lacks {sorted(missing)}: expected keys 'pi' and {critic_key!r}")
-        return list(net_arch["pi"]), list(net_arch[critic_key])
-    return list(net_arch), list(net_arch)
+        return hidden_sizes(net_arch["pi"], "net_arch['pi']"), hidden_sizes(
+            net_arch[critic_key], f"net_arch[{critic_key!r}]"
+        )
+    sizes = hidden_sizes(net_arch)
+    return sizes, list(sizes)
 
 
 class ThesisPolicy(BasePolicy):

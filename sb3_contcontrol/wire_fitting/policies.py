@@ -11,7 +11,7 @@ from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
 
 from sb3_contcontrol.common.closed_form import ClosedFormMLP, closed_form
-from sb3_contcontrol.common.policies import DEFAULT_NET_ARCH, MLP, ThesisPolicy
+from sb3_contcontrol.common.policies import DEFAULT_NET_ARCH, MLP, ThesisPolicy, hidden_sizes
 
 
 def wire_interpolation(
@@ -272,8 +272,7 @@ class WireFittingPolicy(ThesisPolicy):
             raise ValueError(f"smoothing={smoothing!r} is out of range: expected a number >= 0")
         if not (isinstance(interpolation_eps, (int, float)) and 0 < interpolation_eps < float("inf")):
             raise ValueError(f"interpolation_eps={interpolation_eps!r} is out of range: expected a number > 0")
-        if net_arch is not None and not isinstance(net_arch, list):
-            raise ValueError(f"net_arch={net_arch!r}: expected a list of hidden layer sizes")
+        net_arch = list(DEFAULT_NET_ARCH) if net_arch is None else hidden_sizes(net_arch)
         super().__init__(
             observation_space,
             action_space,
@@ -285,7 +284,7 @@ class WireFittingPolicy(ThesisPolicy):
             optimizer_class=optimizer_class,
             optimizer_kwargs=optimizer_kwargs,
         )
-        self.net_arch = list(DEFAULT_NET_ARCH) if net_arch is None else net_arch
+        self.net_arch = net_arch
         self.n_wires = n_wires
         self.share_network = share_network
         self.smoothing = float(smoothing)
