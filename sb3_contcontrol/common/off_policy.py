@@ -24,7 +24,7 @@ from stable_baselines3.common.utils import FloatSchedule, LinearSchedule, update
 from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_contcontrol.common.closed_form import NetworkForm
-from sb3_contcontrol.common.policies import ActorCriticPolicy
+from sb3_contcontrol.common.policies import ActorCriticPolicy, is_integer
 from sb3_contcontrol.common.schedules import DelayedActorUpdates, ExponentialSchedule
 
 EXPLORATIONS = ("gaussian", "epsilon_greedy")
@@ -92,20 +92,16 @@ def parse_actor_update_probability(value: float | str | Schedule) -> float | Sch
     return value
 
 
-def _is_integer(value: Any) -> bool:
-    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
-
-
 def check_train_freq(train_freq: Any, gradient_steps: Any) -> tuple[int | tuple[int, str], int]:
     """Refuse at the constructor what SB3 takes there and fails on only in ``learn()``: ``train_freq`` an
     integer >= 1 or a tuple (integer >= 1, "step" or "episode"); ``gradient_steps`` an integer >= -1 (-1: as
     many as the steps collected, 0: no update, as in SB3). Returns both with Python integers, which SB3 needs."""
     frequency, unit = train_freq if isinstance(train_freq, tuple) and len(train_freq) == 2 else (train_freq, "step")
-    if not (_is_integer(frequency) and frequency >= 1 and unit in ("step", "episode")):
+    if not (is_integer(frequency) and frequency >= 1 and unit in ("step", "episode")):
         raise ValueError(
             f"train_freq={train_freq!r} is out of range: expected an integer >= 1 or (integer >= 1, 'step' | 'episode')"
         )
-    if not (_is_integer(gradient_steps) and gradient_steps >= -1):
+    if not (is_integer(gradient_steps) and gradient_steps >= -1):
         raise ValueError(f"gradient_steps={gradient_steps!r} is out of range: expected an integer >= -1")
     return ((int(frequency), unit) if isinstance(train_freq, tuple) else int(frequency)), int(gradient_steps)
 
@@ -245,7 +241,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             ("batch_size", batch_size, 1),
             ("learning_starts", learning_starts, 0),
         ):
-            if not (_is_integer(value) and value >= least):
+            if not (is_integer(value) and value >= least):
                 raise ValueError(f"{name}={value!r} is out of range: expected an integer >= {least}")
         train_freq, gradient_steps = check_train_freq(train_freq, gradient_steps)
         if online and n_steps != 1:

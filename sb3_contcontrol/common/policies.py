@@ -150,13 +150,15 @@ class ActionValueCritic(Critic):
         return self.value_net(th.cat((features, actions), dim=1))
 
 
+def is_integer(value: Any) -> bool:
+    """A Python or NumPy integer, not a bool: what a count or a size may be."""
+    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+
+
 def hidden_sizes(value: Any, name: str = "net_arch") -> list[int]:
     """``value`` as a list of hidden layer sizes, or a ValueError naming ``name``: a list (or tuple) of
     integers >= 1, possibly empty (no hidden layer)."""
-    if not (
-        isinstance(value, (list, tuple))
-        and all(isinstance(size, (int, np.integer)) and not isinstance(size, bool) and size >= 1 for size in value)
-    ):
+    if not (isinstance(value, (list, tuple)) and all(is_integer(size) and size >= 1 for size in value)):
         raise ValueError(f"{name}={value!r} is not a list of hidden layer sizes: expected integers >= 1, e.g. [64, 64]")
     return [int(size) for size in value]
 
