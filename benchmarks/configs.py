@@ -7,6 +7,7 @@ one top-level key per env id. Each method of the grid is one of those names; the
 is the grid's (passed to the model as an override, like the zoo's ``-params``).
 """
 
+import ast
 import functools
 import hashlib
 import inspect
@@ -144,11 +145,18 @@ class RunSpec:
     def run_id(self) -> str:
         return f"{self.task}/{self.label.replace(' ', '__')}__seed{self.seed}"
 
+    def overrides(self) -> dict[str, Any]:
+        """What the run gives its constructor beyond the defaults: its entry, and for a thesis method
+        the grid's exploration (:func:`benchmarks.harness.make_model` passes it)."""
+        if self.method in BASELINES:
+            return dict(self.hyperparams)
+        return {**self.hyperparams, "exploration": self.exploration}
+
     def fingerprint(self) -> str:
         """Changes when anything that shapes the run changes: a changed config is run again, and so is a
         run whose method's constructor defaults changed (:func:`changed_defaults`)."""
         data = asdict(self)
-        changed = changed_defaults(self.method)
+        changed = reaching_defaults(self.method, self.overrides())
         if changed:
             data["changed_defaults"] = changed
         return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()[:16]
@@ -191,11 +199,42 @@ def _signature_defaults(cls: type) -> dict[str, str]:
     return defaults
 
 
+def frozen_defaults(method: str) -> dict[str, str]:
+    """The constructor defaults of ``method`` as they were frozen (``FROZEN_DEFAULTS``)."""
+    return json.loads(FROZEN_DEFAULTS.read_text()).get(method, {})
+
+
 @functools.cache
 def changed_defaults(method: str) -> dict[str, str]:
     """The constructor defaults of ``method`` that differ from the frozen ones (``FROZEN_DEFAULTS``)."""
-    frozen = json.loads(FROZEN_DEFAULTS.read_text()).get(method, {})
+    frozen = frozen_defaults(method)
     return {name: value for name, value in constructor_defaults(method).items() if frozen.get(name) != value}
+
+
+def reaching_defaults(method: str, overrides: dict[str, Any]) -> dict[str, str]:
+    """The changed defaults of ``method`` (:func:`changed_defaults`) that reach a run given ``overrides``.
+    Two kinds do not, so a changed default leaves those runs' fingerprints as they were: a constructor
+    default the run sets itself (``algorithm.<name>`` with ``name`` in ``overrides``; a policy default
+    always counts, ``policy_kwargs`` being code), and an ``n_steps`` default that comes to the same
+    value in the run's mode as the frozen one (:func:`~sb3_contcontrol.common.off_policy.plain_n_steps`:
+    None is 1 in thesis mode, as 1 is)."""
+    from sb3_contcontrol.common.off_policy import plain_n_steps
+
+    changed = changed_defaults(method)
+    if not changed:
+        return changed
+    frozen = frozen_defaults(method)
+    reaching = {}
+    for name, value in changed.items():
+        if name.startswith("algorithm.") and name.removeprefix("algorithm.") in overrides:
+            continue
+        if name == "algorithm.n_steps" and name in frozen:
+            online = overrides.get("online", ast.literal_eval(constructor_defaults(method)["algorithm.online"]))
+            before, now = (plain_n_steps(ast.literal_eval(v), bool(online)) for v in (frozen[name], value))
+            if before == now:
+                continue
+        reaching[name] = value
+    return reaching
 
 
 def zoo_algo(method: str) -> str:

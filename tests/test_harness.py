@@ -187,17 +187,14 @@ def test_a_changed_configuration_is_run_again(tmp_path):
 
 @pytest.mark.parametrize(
     ("owner", "name", "value"),
-    [("CAI", "improve_toward", "sampled"), ("ThesisOffPolicyAlgorithm", "exploration_std", 0.2)],
+    [("CAI", "variance_rate", 0.01), ("ThesisOffPolicyAlgorithm", "exploration_center", "raw")],
 )
 def test_a_changed_constructor_default_makes_the_saved_runs_stale(tmp_path, monkeypatch, owner, name, value):
-    """A default of the method's class or of a base class: its saved runs are stale once it changes; while the
-    defaults are the frozen ones, a run keeps the fingerprint it had before defaults were covered."""
+    """A default of the method's class or of a base class that the run's entry leaves to it: its saved runs are
+    stale once it changes; while the defaults are the frozen ones, a run keeps the fingerprint it had before
+    defaults were covered."""
     import hashlib
-    import inspect
     from dataclasses import asdict
-
-    from sb3_contcontrol import CAI
-    from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
 
     frozen = tmp_path / "frozen.json"
     frozen.write_text(json.dumps({"CAI": configs.constructor_defaults("CAI")}))
@@ -208,15 +205,55 @@ def test_a_changed_constructor_default_makes_the_saved_runs_stale(tmp_path, monk
     plain = hashlib.sha256(json.dumps(asdict(spec), sort_keys=True, default=str).encode()).hexdigest()[:16]
     assert spec.fingerprint() == plain and harness.finished(tmp_path, spec)
 
+    assert name not in spec.overrides()
+    _change_default(monkeypatch, owner, name, value)
+    try:
+        assert configs.changed_defaults("CAI") == {f"algorithm.{name}": repr(value)}
+        assert not harness.finished(tmp_path, spec)
+    finally:
+        monkeypatch.undo()
+        configs.changed_defaults.cache_clear()
+
+
+def _change_default(monkeypatch, owner, name, value):
+    import inspect
+
+    from sb3_contcontrol import CAI
+    from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
+
     init = {"CAI": CAI, "ThesisOffPolicyAlgorithm": ThesisOffPolicyAlgorithm}[owner].__init__
     names = [p.name for p in inspect.signature(init).parameters.values() if p.default is not inspect.Parameter.empty]
     defaults = list(init.__defaults__)
     defaults[names.index(name)] = value
     monkeypatch.setattr(init, "__defaults__", tuple(defaults))
     configs.changed_defaults.cache_clear()
+
+
+@pytest.mark.parametrize(
+    ("owner", "name", "value"),
+    [
+        ("CAI", "improve_toward", "sampled"),  # the entry sets it (sampled); the default is executed
+        ("ThesisOffPolicyAlgorithm", "exploration_std", 0.2),  # the entry sets it
+        ("ThesisOffPolicyAlgorithm", "exploration", "epsilon_greedy"),  # the grid's exploration sets it
+        ("CAI", "n_steps", 1),  # None and 1 both come to 1 in thesis mode
+    ],
+)
+def test_a_changed_default_that_does_not_reach_the_run_leaves_it_finished(tmp_path, monkeypatch, owner, name, value):
+    """A default the run sets itself, or an n_steps default that comes to the same value in the run's mode, does
+    not shape the run: its saved run stays finished. In replay mode, where None is 3, the n_steps change reaches
+    a run that leaves n_steps to the default."""
+    frozen = tmp_path / "frozen.json"
+    frozen.write_text(json.dumps({"CAI": configs.constructor_defaults("CAI")}))
+    monkeypatch.setattr(configs, "FROZEN_DEFAULTS", frozen)
+    configs.changed_defaults.cache_clear()
+    (spec,) = build_grid(**{**TINY, "methods": ["CAI"], "seeds": 1, "steps": 200})
+    harness.run_grid([spec], tmp_path, jobs=1, progress=False)
+    _change_default(monkeypatch, owner, name, value)
     try:
         assert configs.changed_defaults("CAI") == {f"algorithm.{name}": repr(value)}
-        assert not harness.finished(tmp_path, spec)
+        assert harness.finished(tmp_path, spec)
+        replay = configs.reaching_defaults("CAI", {"online": False})
+        assert ("algorithm.n_steps" in replay) == (name == "n_steps")
     finally:
         monkeypatch.undo()
         configs.changed_defaults.cache_clear()
