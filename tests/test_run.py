@@ -134,7 +134,7 @@ def test_plain_constructor_is_replay_mode(algorithm):
     assert optimizers and all(isinstance(optimizer, th.optim.Adam) for optimizer in optimizers)
 
 
-@pytest.mark.parametrize("algorithm", [ADHDP, CAI])
+@pytest.mark.parametrize("algorithm", [ADHDP, CAI, WireFitting])
 def test_plain_constructor_takes_three_step_returns_and_a_decaying_rate_the_presets_neither(algorithm):
     from stable_baselines3.common.buffers import NStepReplayBuffer
 

@@ -5,11 +5,11 @@ from typing import Any, ClassVar
 import numpy as np
 import torch as th
 from stable_baselines3.common.policies import BasePolicy
-from stable_baselines3.common.type_aliases import GymEnv
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from stable_baselines3.common.utils import polyak_update, update_learning_rate
 from torch.nn import functional as F
 
-from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
+from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm, plain_n_steps
 from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
 from sb3_contcontrol.wire_fitting.policies import (
     MlpPolicy,
@@ -38,8 +38,14 @@ class WireFitting(ThesisOffPolicyAlgorithm):
 
     :param policy: the policy model to use (``"MlpPolicy"``)
     :param env: the environment to learn from (if registered in Gym, can be str)
-    :param learning_rate: the learning rate α of the wire network
+    :param learning_rate: the learning rate α of the wire network; by default ``"lin_0.001"``, 0.001 decaying
+        linearly to 0 over the run (presets: constant)
     :param online: thesis mode (one SGD update per step, no replay, no target network) or replay mode
+    :param advantage_scaling: k in (0, 1]: 1 is Q-learning's target, k < 1 advantage learning (see ``_target``)
+    :param online_target_tau: thesis mode only: bootstrap from a target copy of the wire network, Polyak-averaged
+        at this rate after every update (None: from the network itself, as the thesis)
+    :param n_steps: the n-step return of the target; None (the default): 3 in replay mode, 1 (the thesis's
+        one-step target, the only one it takes) in thesis mode. The presets give 1
     :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``buffer_size``, ``batch_size``,
         ``tau``, ``gamma``, ``exploration``, ``exploration_std``, ``tensorboard_log``, ``seed``, ...)
     """
@@ -57,10 +63,11 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         self,
         policy: str | type[WireFittingPolicy],
         env: GymEnv | str,
-        learning_rate: float | str = 1e-3,
+        learning_rate: float | str | Schedule = "lin_0.001",
         online: bool = False,
         advantage_scaling: float = 1.0,
         online_target_tau: float | None = None,
+        n_steps: int | None = None,
         _init_setup_model: bool = True,
         **kwargs: Any,
     ) -> None:
@@ -75,7 +82,8 @@ class WireFitting(ThesisOffPolicyAlgorithm):
             raise ValueError(
                 f"online_target_tau={online_target_tau!r} is out of range: expected a number in (0, 1] or None"
             )
-        super().__init__(policy, env, learning_rate, online=online, _init_setup_model=False, **kwargs)
+        n_steps = plain_n_steps(n_steps, online)
+        super().__init__(policy, env, learning_rate, online=online, n_steps=n_steps, _init_setup_model=False, **kwargs)
         self.advantage_scaling = float(advantage_scaling)
         self.online_target_tau = online_target_tau
         if online and online_target_tau is not None:

@@ -1,7 +1,8 @@
-# Replay mode (SB3's replay buffer, Adam, Polyak targets): Wire Fitting (wf). Untuned defaults; rl-zoo3's format.
+# Replay mode (SB3's replay buffer, Adam, Polyak targets): Wire Fitting (wf). Untuned defaults; rl-zoo3's format. Every entry pins one-step targets (n_steps: 1), the suite's setting.
 
 ThesisTracking-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -14,6 +15,7 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -26,6 +28,7 @@ ThesisTrackingObstacle-v0:
 
 ThesisCartPole-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -38,6 +41,7 @@ ThesisCartPole-v0:
 
 Pendulum-v1:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -50,6 +54,7 @@ Pendulum-v1:
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
