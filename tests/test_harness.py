@@ -196,12 +196,7 @@ def test_a_changed_constructor_default_makes_the_saved_runs_stale(tmp_path, monk
     import hashlib
     from dataclasses import asdict
 
-    frozen = tmp_path / "frozen.json"
-    frozen.write_text(json.dumps({"CAI": configs.constructor_defaults("CAI")}))
-    monkeypatch.setattr(configs, "FROZEN_DEFAULTS", frozen)
-    configs.changed_defaults.cache_clear()
-    (spec,) = build_grid(**{**TINY, "methods": ["CAI"], "seeds": 1, "steps": 200})
-    harness.run_grid([spec], tmp_path, jobs=1, progress=False)
+    spec = _saved_run_with_frozen_defaults(tmp_path, monkeypatch)
     plain = hashlib.sha256(json.dumps(asdict(spec), sort_keys=True, default=str).encode()).hexdigest()[:16]
     assert spec.fingerprint() == plain and harness.finished(tmp_path, spec)
 
@@ -213,6 +208,17 @@ def test_a_changed_constructor_default_makes_the_saved_runs_stale(tmp_path, monk
     finally:
         monkeypatch.undo()
         configs.changed_defaults.cache_clear()
+
+
+def _saved_run_with_frozen_defaults(tmp_path, monkeypatch):
+    """A thesis-mode CAI run, saved, with the frozen defaults taken to be CAI's present ones."""
+    frozen = tmp_path / "frozen.json"
+    frozen.write_text(json.dumps({"CAI": configs.constructor_defaults("CAI")}))
+    monkeypatch.setattr(configs, "FROZEN_DEFAULTS", frozen)
+    configs.changed_defaults.cache_clear()
+    (spec,) = build_grid(**{**TINY, "methods": ["CAI"], "seeds": 1, "steps": 200})
+    harness.run_grid([spec], tmp_path, jobs=1, progress=False)
+    return spec
 
 
 def _change_default(monkeypatch, owner, name, value):
@@ -242,12 +248,7 @@ def test_a_changed_default_that_does_not_reach_the_run_leaves_it_finished(tmp_pa
     """A default the run sets itself, or an n_steps default that comes to the same value in the run's mode, does
     not shape the run: its saved run stays finished. In replay mode, where None is 3, the n_steps change reaches
     a run that leaves n_steps to the default."""
-    frozen = tmp_path / "frozen.json"
-    frozen.write_text(json.dumps({"CAI": configs.constructor_defaults("CAI")}))
-    monkeypatch.setattr(configs, "FROZEN_DEFAULTS", frozen)
-    configs.changed_defaults.cache_clear()
-    (spec,) = build_grid(**{**TINY, "methods": ["CAI"], "seeds": 1, "steps": 200})
-    harness.run_grid([spec], tmp_path, jobs=1, progress=False)
+    spec = _saved_run_with_frozen_defaults(tmp_path, monkeypatch)
     _change_default(monkeypatch, owner, name, value)
     try:
         assert configs.changed_defaults("CAI") == {f"algorithm.{name}": repr(value)}
