@@ -229,7 +229,8 @@ def reaching_defaults(method: str, overrides: dict[str, Any]) -> dict[str, str]:
         if name.startswith("algorithm.") and name.removeprefix("algorithm.") in overrides:
             continue
         if name == "algorithm.n_steps" and name in frozen:
-            online = overrides.get("online", ast.literal_eval(constructor_defaults(method)["algorithm.online"]))
+            default_online = constructor_defaults(method).get("algorithm.online", "False")  # baselines: none
+            online = overrides.get("online", ast.literal_eval(default_online))
             before, now = (plain_n_steps(ast.literal_eval(v), bool(online)) for v in (frozen[name], value))
             if before == now:
                 continue

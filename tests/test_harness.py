@@ -393,3 +393,12 @@ def test_the_thesis_suite_is_the_comparison_issue_13_names():
     # --modes thesis: the thesis-mode rows first, with the baselines; the costly replay rows later
     narrowed = Counter(spec.mode for spec in build_grid("thesis", modes=["thesis"]))
     assert narrowed == {"thesis": 420, None: rows["DDPG"] + rows["TD3"] + rows["TQC"]}
+
+
+def test_a_baselines_changed_n_steps_default_reaches_its_runs(monkeypatch):
+    """A baseline has no ``online``: a change of its n_steps default (an upgraded SB3) reaches its runs unless the
+    entry sets n_steps."""
+    monkeypatch.setattr(configs, "changed_defaults", lambda method: {"algorithm.n_steps": "3"})
+    monkeypatch.setattr(configs, "frozen_defaults", lambda method: {"algorithm.n_steps": "1"})
+    assert configs.reaching_defaults("DDPG", {"learning_rate": 1e-3}) == {"algorithm.n_steps": "3"}
+    assert configs.reaching_defaults("DDPG", {"n_steps": 1}) == {}

@@ -107,7 +107,7 @@ def check_train_freq(train_freq: Any, gradient_steps: Any) -> tuple[int | tuple[
 
 
 def plain_n_steps(n_steps: int | None, online: bool) -> int:
-    """``n_steps`` as given, or for None (ADHDP's and CAI's default) 1 in thesis mode, the thesis's
+    """``n_steps`` as given, or for None (ADHDP's, CAI's and Wire Fitting's default) 1 in thesis mode, the thesis's
     one-step target and the only one it takes, and :data:`REPLAY_N_STEPS` in replay mode."""
     if n_steps is None:
         return 1 if online else REPLAY_N_STEPS
