@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from benchmarks.atomic import write_json
-from benchmarks.configs import BASELINES, TASKS, ConfigError, RunSpec, build_grid, config_path, zoo_algo
+from benchmarks.configs import TASKS, ConfigError, RunSpec, build_grid, config_path, zoo_algo
 
 # ---- building a model from a run's hyperparameters ----------------------------------------
 
@@ -47,15 +47,12 @@ def make_model(spec: RunSpec, tensorboard_log: str | None = None, seed: int | No
     statistics and scores the raw task."""
     from sb3_contcontrol.zoo import build_model
 
-    overrides = dict(spec.hyperparams)
-    if spec.method not in BASELINES:
-        overrides["exploration"] = spec.exploration
     model, _ = build_model(
         zoo_algo(spec.method),
         spec.task,
         config_path(spec.method, spec.mode),
         seed=spec.seed if seed is None else seed,
-        hyperparams=overrides,
+        hyperparams=spec.overrides(),
         n_timesteps=spec.steps,
         tensorboard_log=tensorboard_log,
     )

@@ -12,7 +12,7 @@ from torch.nn import functional as F
 
 from sb3_contcontrol.adhdp.policies import ADHDPPolicy, MlpPolicy
 from sb3_contcontrol.common.closed_form import mse_loss_backward, set_gradients
-from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm, plain_n_steps
+from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
 from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
 
 ACTOR_GRADIENTS = ("raw", "clipped", "straight_through")
@@ -96,7 +96,6 @@ class ADHDP(ThesisOffPolicyAlgorithm):
     ) -> None:
         if actor_gradient not in ACTOR_GRADIENTS:
             raise ValueError(f"actor_gradient={actor_gradient!r} is unknown: expected one of {ACTOR_GRADIENTS}")
-        n_steps = plain_n_steps(n_steps, kwargs.get("online", False))
         super().__init__(policy, env, learning_rate, n_steps=n_steps, _init_setup_model=False, **kwargs)
         self.actor_gradient = actor_gradient
         if not self.online and self.replay_activation_fn is not None:

@@ -12,7 +12,7 @@ from torch.nn import functional as F
 
 from sb3_contcontrol.cai.policies import CAIPolicy, MlpPolicy
 from sb3_contcontrol.common.closed_form import mse_loss_backward, set_gradients
-from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm, plain_n_steps
+from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
 from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
 
 IMPROVE_TOWARD = ("executed", "sampled")
@@ -92,7 +92,6 @@ class CAI(ThesisOffPolicyAlgorithm):
         if improve_toward not in IMPROVE_TOWARD:
             raise ValueError(f"improve_toward={improve_toward!r} is unknown: expected one of {IMPROVE_TOWARD}")
         # The variance state must exist before the model is set up, so setup waits until it does.
-        n_steps = plain_n_steps(n_steps, kwargs.get("online", False))
         super().__init__(policy, env, learning_rate, n_steps=n_steps, _init_setup_model=False, **kwargs)
         self.variance = variance
         self.variance_rate = float(variance_rate)

@@ -162,7 +162,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
     :param replay_buffer_kwargs: keyword arguments for the replay buffer
     :param n_steps: n-step returns in replay mode (SB3's ``NStepReplayBuffer``): the target sums n
         discounted rewards before it bootstraps, r_t + γ r_{t+1} + ... + γ^n Q'(s_{t+n}, ...), and stops at a
-        terminal state; 1 (the default) is the one-step target of the thesis. Thesis mode takes 1 only
+        terminal state; 1 (the default) is the one-step target of the thesis. Thesis mode takes 1 only. None:
+        :func:`plain_n_steps` (the default of ADHDP's, CAI's and Wire Fitting's plain constructors)
     :param optimize_memory_usage: SB3's memory-efficient replay buffer
     :param stats_window_size: episodes averaged in the rollout logs
     :param tensorboard_log: the log location for tensorboard (if None, no logging)
@@ -202,7 +203,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         action_noise: ActionNoise | None = None,
         replay_buffer_class: type[ReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
-        n_steps: int = 1,
+        n_steps: int | None = 1,
         optimize_memory_usage: bool = False,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
@@ -235,6 +236,7 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
                 f"exploration_center={exploration_center!r} is unknown: expected one of {EXPLORATION_CENTERS}"
             )
         exploration_std = parse_exploration_std(exploration_std)
+        n_steps = plain_n_steps(n_steps, online)
         for name, value, least in (
             ("n_steps", n_steps, 1),
             ("buffer_size", buffer_size, 1),

@@ -9,7 +9,7 @@ from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from stable_baselines3.common.utils import polyak_update, update_learning_rate
 from torch.nn import functional as F
 
-from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm, plain_n_steps
+from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
 from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
 from sb3_contcontrol.wire_fitting.policies import (
     MlpPolicy,
@@ -82,7 +82,6 @@ class WireFitting(ThesisOffPolicyAlgorithm):
             raise ValueError(
                 f"online_target_tau={online_target_tau!r} is out of range: expected a number in (0, 1] or None"
             )
-        n_steps = plain_n_steps(n_steps, online)
         super().__init__(policy, env, learning_rate, online=online, n_steps=n_steps, _init_setup_model=False, **kwargs)
         self.advantage_scaling = float(advantage_scaling)
         self.online_target_tau = online_target_tau
