@@ -5,8 +5,11 @@
 No hyperparameter file, no preset: the constructor's defaults (replay mode), the default
 budget of ``learn()`` (100,000 steps) and the task's default (failure) reward. Each run's greedy
 policy is scored on the 10 evaluation episodes of ``benchmarks.scoring`` (balanced steps); the
-runs go to ``--out`` one JSON line each (with the commit they ran at) and a finished run is
-not run again: after changing a default, give a new ``--out``.
+runs go to ``--out`` one JSON line each, with the commit they ran at and ``defaults_digest``, a hash
+of the defaults that shaped them (:func:`defaults_digest`). A finished run is not run again; after a
+default changes, the same command runs the class again, and its table shows only the runs made with
+today's defaults. Runs saved before the digest existed (up to session 29) carry none: they count as
+finished and the table shows them apart, as "no digest" (their commit says what they ran).
 
 A candidate for a new default is tried with ``--set key=json`` (constructor keywords, e.g.
 ``--set actor_rule='"gradient"'``), on tuning seeds (``--first-seed 100``), before the default
@@ -32,6 +35,8 @@ Where it fails as ADHDP does, the defaults' method fails, not this project's imp
 """
 
 import argparse
+import functools
+import hashlib
 import json
 import os
 import time
@@ -47,6 +52,44 @@ REFERENCES = ("DDPG",)
 STEPS = 100_000  # the budget of the thesis methods' learn()
 TASK = "ThesisCartPole-v0"
 RESULTS = Path(__file__).parent / "results"
+
+
+METHODS = {"WireFitting": "WF", "ADHDP": "ADHDP", "InterpolatingActors": "IA", "CAI": "CAI", "DDPG": "DDPG"}
+NO_DIGEST = "no digest"  # the table's name for runs saved before records carried one
+
+
+@functools.cache
+def defaults_digest(name: str) -> str:
+    """A hash of what shapes a plain run of ``name`` beyond ``--set``: its constructors' and policy's keyword
+    defaults (:func:`benchmarks.configs.constructor_defaults`) and the n-step return its ``n_steps`` default
+    resolves to in replay mode (:func:`~sb3_contcontrol.common.off_policy.plain_n_steps`, set in the
+    constructor's body). DDPG's reference takes ADHDP's defaults too (:func:`ddpg_as_adhdp`)."""
+    import ast
+
+    from benchmarks.configs import constructor_defaults
+    from sb3_contcontrol.common.off_policy import plain_n_steps
+
+    def shaping(method: str) -> dict[str, str]:
+        found = constructor_defaults(method)
+        if method != "DDPG":
+            n_steps = ast.literal_eval(found["algorithm.n_steps"])
+            found["resolved.n_steps"] = repr(plain_n_steps(n_steps, ast.literal_eval(found["algorithm.online"])))
+        return found
+
+    if name not in METHODS:
+        raise ValueError(f"class={name!r} is not one of {list(METHODS)}")
+    data = {name: shaping(METHODS[name])}
+    if name in REFERENCES:
+        data["ADHDP"] = shaping("ADHDP")
+    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def made_with(record: dict) -> str:
+    """Whose defaults ``record`` ran with: "today's" (its digest is the one of the code now), ``NO_DIGEST``
+    (saved before records carried one) or "other" (made before a default changed)."""
+    if "defaults_digest" not in record:
+        return NO_DIGEST
+    return "today's" if record["defaults_digest"] == defaults_digest(record["class"]) else "other"
 
 
 def commit() -> str:
@@ -142,6 +185,7 @@ def run(name: str, seed: int, overrides: dict | None = None, curve_every: int = 
         "overrides": overrides or {},
         "steps": model.num_timesteps,
         "commit": commit(),
+        "defaults_digest": defaults_digest(name),
         "final_scores": scores.tolist(),
         "final_score": float(scores.mean()),
         "seconds": time.perf_counter() - start,
@@ -150,25 +194,37 @@ def run(name: str, seed: int, overrides: dict | None = None, curve_every: int = 
 
 
 def plan(records: list[dict], classes: list[str], seeds: range, overrides: dict) -> list[tuple[str, int]]:
-    """The (class, seed) runs not yet on file with these overrides."""
+    """The (class, seed) runs not yet on file with these overrides and today's defaults (:func:`made_with`;
+    a run saved without a digest counts as on file)."""
     shown = json.dumps(overrides, sort_keys=True)
-    done = {(r["class"], r["seed"], json.dumps(r.get("overrides", {}), sort_keys=True)) for r in records}
+    done = {
+        (r["class"], r["seed"], json.dumps(r.get("overrides", {}), sort_keys=True))
+        for r in records
+        if made_with(r) != "other"
+    }
     return [(name, seed) for name in classes for seed in seeds if (name, seed, shown) not in done]
 
 
 def table(records: list[dict]) -> str:
-    """The defaults' scores per class: evaluation seeds (below 100) and no overrides only."""
+    """The defaults' scores per class: evaluation seeds (below 100) and no overrides only, today's defaults
+    (:func:`made_with`) in the class's row, and the runs saved without a digest in a row of their own; runs
+    made with other defaults are only counted, below the table."""
     lines = ["| class | seeds | median | mean ± std | per seed |", "| --- | --- | --- | --- | --- |"]
+    other = 0
     for name in (*CLASSES, *REFERENCES):
         runs = [r for r in records if r["class"] == name and not r.get("overrides") and r["seed"] < 100]
-        runs.sort(key=lambda r: r["seed"])
-        if runs:
-            scores = np.array([r["final_score"] for r in runs])
-            per_seed = ", ".join(f"{s:.0f}" for s in scores)
-            lines.append(
-                f"| {name} | {len(runs)} | {np.median(scores):.0f} | {scores.mean():.0f} ± {scores.std():.0f} "
-                f"| {per_seed} |"
-            )
+        other += sum(made_with(r) == "other" for r in runs)
+        for label, kind in ((name, "today's"), (f"{name} ({NO_DIGEST})", NO_DIGEST)):
+            kept = sorted((r for r in runs if made_with(r) == kind), key=lambda r: r["seed"])
+            if kept:
+                scores = np.array([r["final_score"] for r in kept])
+                per_seed = ", ".join(f"{s:.0f}" for s in scores)
+                lines.append(
+                    f"| {label} | {len(kept)} | {np.median(scores):.0f} | {scores.mean():.0f} ± {scores.std():.0f} "
+                    f"| {per_seed} |"
+                )
+    if other:
+        lines.append(f"\n{other} runs made with defaults since changed are left out.")
     return "\n".join(lines)
 
 

@@ -136,13 +136,30 @@ def planned_key(method: str, task: str, seed: int, steps: int, mode: str, overri
 
 
 def load(path: Path) -> list[dict]:
+    """The records of a runs file, one JSON line each. A last line cut short (a write the machine stopped
+    in) is left out with a warning, so that the command started again runs that run again; a damaged line
+    anywhere else raises, naming it."""
     if not path.exists():
         return []
-    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    lines = [(number, line) for number, line in enumerate(path.read_text().splitlines(), 1) if line.strip()]
+    records = []
+    for index, (number, line) in enumerate(lines):
+        try:
+            records.append(json.loads(line))
+        except json.JSONDecodeError as error:
+            if index < len(lines) - 1:
+                raise ValueError(f"{path}, line {number}: not a JSON record ({error})") from error
+            print(f"warning: {path}, line {number}: an unfinished last record, left out", flush=True)
+    return records
 
 
 def append(path: Path, record: dict) -> None:
-    # One short line per write, flushed and synced: a killed run leaves at worst a partial last line.
+    # One short line per write, flushed and synced: a killed run leaves at worst a partial last line,
+    # which load leaves out and the next write cuts off first (it holds no finished record).
+    if path.exists() and path.stat().st_size > 0:
+        text = path.read_bytes()
+        if not text.endswith(b"\n"):
+            os.truncate(path, text.rfind(b"\n") + 1)
     with path.open("a") as stream:
         stream.write(json.dumps(record) + "\n")
         stream.flush()

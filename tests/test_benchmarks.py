@@ -117,6 +117,20 @@ def test_a_diverging_run_is_recorded_as_failed(monkeypatch):
     assert "1 diverged" in learning.summarize([record])
 
 
+def test_runs_file_survives_a_last_record_cut_short(tmp_path, capsys):
+    out = tmp_path / "runs.jsonl"
+    learning.append(out, {"seed": 0})
+    with out.open("a") as stream:
+        stream.write('{"seed": 1, "final')  # the machine stopped in the middle of a write
+    assert learning.load(out) == [{"seed": 0}]
+    assert "line 2: an unfinished last record" in capsys.readouterr().out
+    learning.append(out, {"seed": 1})  # the command started again runs seed 1 again
+    assert learning.load(out) == [{"seed": 0}, {"seed": 1}]
+    out.write_text('{"seed": 0}\n{"seed": 1, "fin\n{"seed": 2}\n')
+    with pytest.raises(ValueError, match="line 2: not a JSON record"):
+        learning.load(out)
+
+
 def test_ladder_runs_its_rungs_and_writes_the_table(tmp_path, monkeypatch):
     from benchmarks import ladder
 
@@ -388,7 +402,13 @@ def test_defaults_plans_each_candidate_apart_and_tables_only_the_defaults():
     from benchmarks import defaults
 
     def record(name, seed, score, overrides=None):
-        return {"class": name, "seed": seed, "final_score": score, "overrides": overrides or {}}
+        return {
+            "class": name,
+            "seed": seed,
+            "final_score": score,
+            "overrides": overrides or {},
+            "defaults_digest": defaults.defaults_digest(name),
+        }
 
     records = [record("CAI", 0, 1000.0), record("CAI", 1, 200.0), record("CAI", 100, 5.0, {"gamma": 0.9})]
     assert defaults.plan(records, ["CAI"], range(3), {}) == [("CAI", 2)]
@@ -397,6 +417,45 @@ def test_defaults_plans_each_candidate_apart_and_tables_only_the_defaults():
     records.append(record("CAI", 100, 7.0))  # a tuning seed without overrides: not a default's evaluation
     row = next(line for line in defaults.table(records).splitlines() if line.startswith("| CAI"))
     assert row == "| CAI | 2 | 600 | 600 ± 400 | 1000, 200 |"
+
+
+def test_defaults_runs_a_class_again_after_its_default_changed_and_tables_the_runs_apart(monkeypatch, request):
+    from benchmarks import configs, defaults
+
+    request.addfinalizer(defaults.defaults_digest.cache_clear)  # no patched digest outlives the test
+
+    def record(seed, score, **stamp):
+        return {"class": "CAI", "seed": seed, "final_score": score, "overrides": {}, **stamp}
+
+    today = defaults.defaults_digest("CAI")
+    records = [
+        record(0, 1000.0, defaults_digest=today),
+        record(1, 500.0, defaults_digest="0123456789abcdef"),  # made before a default changed
+        record(2, 100.0),  # saved before records carried a digest
+    ]
+    assert defaults.plan(records, ["CAI"], range(3), {}) == [("CAI", 1)]
+    lines = defaults.table(records).splitlines()
+    assert "| CAI | 1 | 1000 | 1000 ± 0 | 1000 |" in lines
+    assert "| CAI (no digest) | 1 | 100 | 100 ± 0 | 100 |" in lines
+    assert lines[-1] == "1 runs made with defaults since changed are left out."
+    assert defaults.defaults_digest("DDPG") != defaults.defaults_digest("ADHDP")
+
+    # a changed default, in a signature or where n_steps=None resolves in the constructor's body, changes the digest
+    found = configs.constructor_defaults("CAI")
+    defaults.defaults_digest.cache_clear()
+    monkeypatch.setattr(configs, "constructor_defaults", lambda method: {**found, "algorithm.gamma": "0.9"})
+    assert defaults.defaults_digest("CAI") != today
+    monkeypatch.undo()
+    defaults.defaults_digest.cache_clear()
+    assert defaults.defaults_digest("CAI") == today
+    monkeypatch.setattr("sb3_contcontrol.common.off_policy.REPLAY_N_STEPS", 5)
+    defaults.defaults_digest.cache_clear()
+    assert defaults.defaults_digest("CAI") != today
+    assert defaults.plan([{**r, "defaults_digest": today} for r in records], ["CAI"], range(3), {}) == [
+        ("CAI", 0),
+        ("CAI", 1),
+        ("CAI", 2),
+    ]
 
 
 def test_defaults_candidate_policy_kwargs_string_is_parsed_as_the_zoo_files_are():
