@@ -12,6 +12,8 @@ file's settings are queued as the study's next trial once (``warm_start``), so t
 at least as good on the tuning seed as what it would replace.
 ``--summary`` prints the best trial of every study found; ``--validate K`` trains each study's K best
 trials again on other tuning seeds (``--validation-seeds``, 101-103) and records the best mean;
+``--enqueue NAME=JSON ...`` queues the file's settings with those raw values in their place as the
+next trial of each study (then runs the studies as without it), for a point a probe found;
 ``--apply`` writes each study's chosen trial (validated, or else its best) into its shipped file,
 marked with the study (``apply_best``).
 """
@@ -94,6 +96,32 @@ def warm_start(path: Path, mode: str, algo: str, task: str, trials: int | None =
         return False
     study.enqueue_trial(params, user_attrs={"shipped": f"{file.parent.name}/{file.name}"})
     return True
+
+
+def enqueue(path: Path, mode: str, algo: str, task: str, values: dict[str, Any]) -> dict[str, Any]:
+    """Queue the shipped file's settings with ``values`` in their place as the study's next trial (user
+    attribute ``enqueued``), e.g. what a probe found outside the trials so far. ``values`` are raw values
+    as the sampler names them (``trial.params``: ``net_arch="64x64"``, ``exploration_schedule="linear"``).
+
+    :return: the queued trial's raw values
+    """
+    import optuna
+
+    from sb3_contcontrol.zoo.config import config_file, load_entry
+    from sb3_contcontrol.zoo.hyperparams_opt import shipped_params
+
+    params = shipped_params(load_entry(config_file(algo, mode), task), algo, online=mode == "thesis")
+    unknown = sorted(set(values) - set(params))
+    if unknown:
+        raise ValueError(f"--enqueue {unknown}: not in the search space; its names are {sorted(params)}")
+    params.update(values)
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    study = optuna.create_study(
+        storage=storage, study_name=f"{mode}__{algo}__{task}", direction="maximize", load_if_exists=True
+    )
+    study.enqueue_trial(params, user_attrs={"enqueued": values})
+    return params
 
 
 def run_study(algo: str, task: str, mode: str, trials: int, steps: int, logs: Path) -> str:
@@ -253,6 +281,8 @@ def _holds(file: Path, task: str, algo: str, mode: str, params: dict[str, Any]) 
     except ValueError:  # the entry is outside the search space: not the trial's
         return False
     params = {"activation_fn": "tanh", **params}  # a trial from before the space had units kept the default, tanh
+    if "exploration_std" in params:  # and one from before it had σ's schedule ran σ constant
+        params = {"exploration_schedule": "constant", **params}
     # A key the trial lacks (it entered the space later, as improve_toward did) runs with the file's
     # value, so it cannot tell them apart; a key the file lacks can.
     if not set(params) <= set(current):
@@ -371,7 +401,22 @@ def main() -> None:
     parser.add_argument("--apply", action="store_true", help="write each finished study's best trial into its file")
     parser.add_argument("--validate", type=int, metavar="K", help="train each study's K best trials on more seeds")
     parser.add_argument("--validation-seeds", type=int, nargs="+", default=[101, 102, 103])
+    parser.add_argument(
+        "--enqueue", nargs="+", metavar="NAME=JSON", help="queue the file's settings with these raw values first"
+    )
     args = parser.parse_args()
+    if args.enqueue:
+        for item in args.enqueue:
+            if "=" not in item:
+                parser.error(f"--enqueue {item!r}: expected NAME=JSON, e.g. net_arch='\"64x64\"'")
+        values = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.enqueue}
+        for task in args.tasks:
+            for algo in args.algos:
+                path = journal(args.mode, algo, task)
+                path.parent.mkdir(parents=True, exist_ok=True)
+                fail_stale_trials(path)
+                warm_start(path, args.mode, algo, task, args.trials)  # the file's own settings stay first
+                print(f"{args.mode} {algo} {task}: queued {enqueue(path, args.mode, algo, task, values)}", flush=True)
     if args.validate:
         for task in args.tasks:
             for algo in args.algos:

@@ -185,6 +185,48 @@ def test_tune_queues_the_shipped_settings_once_and_the_zoo_runs_them_first(tmp_p
     assert convert_params(trial.params) == sampled
 
 
+def test_enqueue_queues_the_file_with_a_probes_values_and_refuses_unknown_names(tmp_path):
+    import optuna
+
+    from benchmarks import tune
+    from sb3_contcontrol.zoo.config import config_file, load_entry
+    from sb3_contcontrol.zoo.hyperparams_opt import sampler, shipped_params
+
+    task = "ThesisTrackingObstacle-v0"
+    path = tmp_path / "study.log"
+    values = {"net_arch": "64x64", "exploration_std": 0.8, "exploration_schedule": "linear"}
+    queued = tune.enqueue(path, "thesis", "cai", task, values)
+    assert queued == {**shipped_params(load_entry(config_file("cai"), task), "cai"), **values}
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    study = optuna.load_study(study_name=f"thesis__cai__{task}", storage=storage)
+    trial = study.ask()
+    sampled = sampler("cai")(trial, 1, 1, {})
+    assert trial.params == queued and trial.user_attrs["enqueued"] == values
+    assert sampled["exploration_std"] == "lin_0.8" and sampled["policy_kwargs"]["net_arch"] == [64, 64]
+    with pytest.raises(ValueError, match="exploration_sd"):
+        tune.enqueue(path, "thesis", "cai", task, {"exploration_sd": 0.8})
+
+
+def test_a_trial_from_before_the_sigma_schedule_holds_only_a_constant_sigma(tmp_path):
+    from benchmarks import tune
+    from sb3_contcontrol.zoo.config import config_file, load_entry
+    from sb3_contcontrol.zoo.hyperparams_opt import shipped_params
+
+    task = "ThesisTrackingObstacle-v0"
+    params = shipped_params(load_entry(config_file("cai"), task), "cai")
+    assert params["exploration_schedule"] == "constant"
+    before = {k: v for k, v in params.items() if k != "exploration_schedule"}
+    assert tune._holds(config_file("cai"), task, "cai", "thesis", before)
+    text = config_file("cai").read_text()
+    file = tmp_path / "cai.yml"
+    sigma = f"exploration_std: {load_entry(config_file('cai'), task)['exploration_std']}"
+    start = text.index(f"{task}:")
+    file.write_text(text[:start] + text[start:].replace(sigma, f"exploration_std: lin_{params['exploration_std']}", 1))
+    assert load_entry(file, task)["exploration_std"] == f"lin_{params['exploration_std']}"
+    assert not tune._holds(file, task, "cai", "thesis", before)
+    assert tune._holds(file, task, "cai", "thesis", {**params, "exploration_schedule": "linear"})
+
+
 def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monkeypatch):
     import shutil
 
@@ -205,7 +247,8 @@ def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monke
     sampler("cai")(shipped, 1, 1, {})  # the queued values, through the sampler's names
     study.tell(shipped, 500.0)
     tuned = {"learning_rate": 0.0123456, "lr_schedule": "linear", "actor_rate_ratio": 0.5, "one_minus_gamma": 0.0203456,
-             "exploration_std": 0.2, "net_arch": "128", "reward_scale": 3.0, "activation_fn": "relu"}  # fmt: skip
+             "exploration_std": 0.2, "exploration_schedule": "constant", "net_arch": "128", "reward_scale": 3.0,
+             "activation_fn": "relu"}  # fmt: skip
     study.enqueue_trial(tuned)
     trial = study.ask()
     sampler("cai")(trial, 1, 1, {})

@@ -233,6 +233,18 @@ def test_a_warm_start_keeps_the_files_hidden_units():
     assert shipped_params(replay, "cai", online=False)["activation_fn"] == "tanh"
 
 
+def test_the_space_decays_sigma_linearly_and_a_trial_from_before_keeps_it_constant():
+    entry = {"learning_rate": 0.03, "gamma": 0.9, "exploration_std": "lin_0.8", "policy_kwargs": "dict(net_arch=[64])"}
+    params = shipped_params(entry, "cai")
+    assert (params["exploration_std"], params["exploration_schedule"]) == (0.8, "linear")
+    assert convert_params(params)["exploration_std"] == "lin_0.8"
+    assert shipped_params({**entry, "exploration_std": 0.3}, "cai")["exploration_schedule"] == "constant"
+    assert convert_params({**params, "exploration_schedule": "constant"})["exploration_std"] == 0.8
+    before = {k: v for k, v in params.items() if k != "exploration_schedule"}  # a trial of the older space
+    assert convert_params(before)["exploration_std"] == 0.8
+    assert "exploration_schedule" not in shipped_params(entry, "cai", exploration="epsilon_greedy")
+
+
 def test_a_warm_start_keeps_cais_target_action():
     entry = {"learning_rate": 0.03, "gamma": 0.9, "exploration_std": 0.1, "policy_kwargs": "dict(net_arch=[64])"}
     assert shipped_params({**entry, "improve_toward": "sampled"}, "cai")["improve_toward"] == "sampled"

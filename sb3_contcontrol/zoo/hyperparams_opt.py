@@ -8,7 +8,8 @@ every method
     α (``learning_rate``), log-uniform; thesis mode [1e-3, 0.1] (plain SGD), replay mode
     [1e-5, 3e-3] (Adam); constant or decaying linearly to 0 (``lr_schedule``)
     γ = 1 - ``one_minus_gamma``, ``one_minus_gamma`` log-uniform in [0.005, 0.2]
-    Gaussian exploration: σ (``exploration_std``) log-uniform in [0.03, 0.5];
+    Gaussian exploration: σ (``exploration_std``) log-uniform in [0.03, 2], constant or decaying
+    linearly to 0 from there (``exploration_schedule``; studies before session 30: constant, in [0.03, 0.5]);
     ε-greedy instead: ``exploration_final_eps`` log-uniform in [0.001, 0.1] and
     ``exploration_fraction`` in [0.1, 1] (ε decays exponentially from 1)
     ``net_arch``: one of [32], [64], [128], [64, 64] (thesis mode) or [64, 64], [256, 256],
@@ -74,6 +75,8 @@ def convert_params(params: dict[str, Any]) -> dict[str, Any]:
 
         policy_kwargs["activation_fn"] = getattr(nn, ACTIVATIONS[params.pop("activation_fn")])
     hyperparams["policy_kwargs"] = policy_kwargs
+    if params.pop("exploration_schedule", "constant") == "linear":  # a trial from before the key: constant
+        hyperparams["exploration_std"] = f"lin_{params.pop('exploration_std')}"
     hyperparams.update(params)  # exploration_std or the ε schedule, reward_scale, tau, variance_rate, actor_rule, ...
     return hyperparams
 
@@ -97,7 +100,8 @@ def sample_params(
         trial.suggest_float("actor_rate_ratio", 0.01, 1.0, log=True)
     trial.suggest_float("one_minus_gamma", 0.005, 0.2, log=True)
     if exploration == "gaussian":
-        trial.suggest_float("exploration_std", 0.03, 0.5, log=True)
+        trial.suggest_float("exploration_std", 0.03, 2.0, log=True)
+        trial.suggest_categorical("exploration_schedule", ["constant", "linear"])
     elif exploration == "epsilon_greedy":
         trial.suggest_float("exploration_final_eps", 0.001, 0.1, log=True)
         trial.suggest_float("exploration_fraction", 0.1, 1.0)
@@ -176,7 +180,7 @@ def shipped_params(
             return float(value[4:]), "linear"
         if isinstance(value, (int, float)):
             return float(value), "constant"
-        raise ValueError(f"{name}={value!r}: the search space has constant and lin_ rates only")
+        raise ValueError(f"{name}={value!r}: the search space has constant and lin_ schedules only")
 
     params: dict[str, Any] = {}
     params["learning_rate"], params["lr_schedule"] = rate(defaults["learning_rate"], "learning_rate")
@@ -191,7 +195,7 @@ def shipped_params(
             params["actor_rate_ratio"] = value / params["learning_rate"]
     params["one_minus_gamma"] = 1 - float(defaults["gamma"])
     if exploration == "gaussian":
-        params["exploration_std"] = float(defaults["exploration_std"])
+        params["exploration_std"], params["exploration_schedule"] = rate(defaults["exploration_std"], "exploration_std")
     elif exploration == "epsilon_greedy":
         params["exploration_final_eps"] = float(defaults["exploration_final_eps"])
         params["exploration_fraction"] = float(defaults["exploration_fraction"])
