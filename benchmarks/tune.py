@@ -12,8 +12,13 @@ file's settings are queued as the study's next trial once (``warm_start``), so t
 at least as good on the tuning seed as what it would replace.
 ``--summary`` prints the best trial of every study found; ``--validate K`` trains each study's K best
 trials again on other tuning seeds (``--validation-seeds``, 101-103) and records the best mean;
-``--enqueue NAME=JSON ...`` queues the file's settings with those raw values in their place as the
-next trial of each study (then runs the studies as without it), for a point a probe found;
+``--folder NAME`` keeps the studies' journals in ``benchmarks/studies/NAME/`` instead of the mode's
+folder (a study apart from an earlier one on the same task, e.g. over a wider space); give it to
+``--validate`` and ``--apply`` too. ``--pruner none`` runs every trial to its end (the zoo's median
+pruner, the default, judges a trial by its early evaluations, which a decaying exploration makes
+look worse than they end). ``--enqueue NAME=JSON ...`` queues the file's settings with those raw
+values in their place as the next trial of each study (then runs the studies as without it), for a
+point a probe found;
 ``--apply`` writes each study's chosen trial (validated, or else its best) into its shipped file,
 marked with the study (``apply_best``).
 """
@@ -38,18 +43,31 @@ TUNING_SEED = 100
 SHIPPED = "shipped"  # validation's name for the file's entry run as it is
 
 
-def journal(mode: str, algo: str, task: str) -> Path:
-    return STUDIES / mode / f"{algo}__{task}.log"
+def journal(mode: str, algo: str, task: str, folder: str | None = None) -> Path:
+    """A study's journal: ``benchmarks/studies/FOLDER/ALGO__TASK.log``, the folder by default the mode's."""
+    return STUDIES / (folder or mode) / f"{algo}__{task}.log"
 
 
-def command(algo: str, task: str, mode: str, trials: int, steps: int, logs: Path) -> list[str]:
+def command(
+    algo: str, task: str, mode: str, trials: int, steps: int, logs: Path, folder: str | None = None,
+    pruner: str = "median",
+) -> list[str]:  # fmt: skip
     return [
         sys.executable, "-m", "sb3_contcontrol.zoo", "train", "--algo", algo, "--env", task, "--mode", mode,
         "-optimize", "--max-total-trials", str(trials), "-n", str(steps), "--n-evaluations", "5",
         "--n-startup-trials", "5", "--eval-episodes", "5", "--seed", str(TUNING_SEED), "--num-threads", "1",
-        "--storage", str(journal(mode, algo, task)), "--study-name", f"{mode}__{algo}__{task}",
-        "--no-optim-plots", "-f", str(logs), "--verbose", "0",
+        "--storage", str(journal(mode, algo, task, folder)), "--study-name", f"{mode}__{algo}__{task}",
+        "--pruner", pruner, "--no-optim-plots", "-f", str(logs), "--verbose", "0",
     ]  # fmt: skip
+
+
+def tune_flags(mode: str, folder: str | None, pruner: str) -> str:
+    """The flags of ``python -m benchmarks.tune`` that name a study's journal and its pruning."""
+    return (
+        f"--mode {mode}"
+        + (f" --folder {folder}" if folder else "")
+        + (f" --pruner {pruner}" if pruner != "median" else "")
+    )
 
 
 def fail_stale_trials(path: Path) -> int:
@@ -124,15 +142,26 @@ def enqueue(path: Path, mode: str, algo: str, task: str, values: dict[str, Any])
     return params
 
 
-def run_study(algo: str, task: str, mode: str, trials: int, steps: int, logs: Path) -> str:
-    path = journal(mode, algo, task)
+def run_study(
+    algo: str, task: str, mode: str, trials: int, steps: int, logs: Path, folder: str | None = None,
+    pruner: str = "median",
+) -> str:  # fmt: skip
+    import optuna
+
+    path = journal(mode, algo, task, folder)
     path.parent.mkdir(parents=True, exist_ok=True)
     fail_stale_trials(path)
     warm_start(path, mode, algo, task, trials)
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    study = optuna.create_study(
+        storage=storage, study_name=f"{mode}__{algo}__{task}", direction="maximize", load_if_exists=True
+    )
+    study.set_user_attr("pruner", pruner)  # for apply_best's mark, which gives the command again
     start = time.perf_counter()
     log = path.with_suffix(".out")
     with log.open("a") as stream:
-        result = subprocess.run(command(algo, task, mode, trials, steps, logs), stdout=stream, stderr=stream)
+        zoo = command(algo, task, mode, trials, steps, logs, folder, pruner)
+        result = subprocess.run(zoo, stdout=stream, stderr=stream)
     return f"{mode} {algo} {task}: exit {result.returncode}, {time.perf_counter() - start:.0f} s"
 
 
@@ -182,7 +211,9 @@ def _yaml_value(value: Any) -> str:
     return str(value)
 
 
-def apply_best(mode: str, algo: str, task: str, trials: int | None = None, file: Path | None = None) -> str:
+def apply_best(
+    mode: str, algo: str, task: str, trials: int | None = None, file: Path | None = None, folder: str | None = None
+) -> str:
     """Write a finished study's best trial into the shipped file's entry for ``task`` (values to 4
     significant digits), marked with the study; when the best trial is the queued shipped settings,
     only the mark changes (the study kept them). The entry's other keys and comments stay. The mark's
@@ -194,9 +225,10 @@ def apply_best(mode: str, algo: str, task: str, trials: int | None = None, file:
     from sb3_contcontrol.zoo.hyperparams_opt import convert_params
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    path = journal(mode, algo, task)
+    path = journal(mode, algo, task, folder)
     storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
     study = optuna.load_study(study_name=f"{mode}__{algo}__{task}", storage=storage)
+    flags = tune_flags(mode, folder, study.user_attrs.get("pruner", "median"))
     best = study.best_trial
     validation = study.user_attrs.get("validation")
     if validation is not None:
@@ -210,15 +242,15 @@ def apply_best(mode: str, algo: str, task: str, trials: int | None = None, file:
     body = [line for line in lines[start + 1 : end] if not line.startswith(marks)]
     if trials is None:
         trials = sum(trial.state != optuna.trial.TrialState.FAIL for trial in study.trials)
-    shown = f"benchmarks/studies/{mode}/{algo}__{task}.log"
-    command = f"python -m benchmarks.tune --mode {mode} --algos {algo} --tasks {task} --trials {trials}"
+    shown = f"benchmarks/studies/{folder or mode}/{algo}__{task}.log"
+    command = f"python -m benchmarks.tune {flags} --algos {algo} --tasks {task} --trials {trials}"
     if validation is not None:
         seeds = " ".join(str(seed) for seed in validation["seeds"])
         rule = "the most runs solved, then the best mean" if "solved" in validation else "the best mean"
         chosen_by = [
             f"  # Chosen by validation: the top trials trained again on tuning seeds {seeds}, {rule}",
             f"  # (the top trial on seed 100 alone: {study.best_trial.number}); python -m benchmarks.tune --validate"
-            f" {validation['top']} --validation-seeds {seeds} --mode {mode} --algos {algo} --tasks {task}",
+            f" {validation['top']} --validation-seeds {seeds} {flags} --algos {algo} --tasks {task}",
         ]
     else:
         chosen_by = []
@@ -300,7 +332,7 @@ def _holds(file: Path, task: str, algo: str, mode: str, params: dict[str, Any]) 
 
 
 def validate(
-    mode: str, algo: str, task: str, top: int, seeds: list[int], steps: int, jobs: int = 1
+    mode: str, algo: str, task: str, top: int, seeds: list[int], steps: int, jobs: int = 1, folder: str | None = None
 ) -> tuple[int | str, dict[int | str, float]]:
     """Train the study's ``top`` best trials (and the queued shipped settings) again on other tuning
     seeds, ``benchmarks.learning``'s protocol (10 greedy episodes), and choose the trial with the best
@@ -326,7 +358,7 @@ def validate(
         raise ValueError(f"validation seeds {seeds}: tuning seeds are {TUNING_SEED} and up (0-9 are for evaluation)")
     method = next(name for name, zoo_name in THESIS_METHODS.items() if zoo_name == algo)
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    path = journal(mode, algo, task)
+    path = journal(mode, algo, task, folder)
     storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
     study = optuna.load_study(study_name=f"{mode}__{algo}__{task}", storage=storage)
     complete = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
@@ -402,6 +434,12 @@ def main() -> None:
     parser.add_argument("--validate", type=int, metavar="K", help="train each study's K best trials on more seeds")
     parser.add_argument("--validation-seeds", type=int, nargs="+", default=[101, 102, 103])
     parser.add_argument(
+        "--folder", help="the journals' folder under benchmarks/studies/ (default: the mode's), for a study kept apart"
+    )
+    parser.add_argument(
+        "--pruner", default="median", choices=["median", "none"], help="the zoo's pruner (none: every trial runs out)"
+    )
+    parser.add_argument(
         "--enqueue", nargs="+", metavar="NAME=JSON", help="queue the file's settings with these raw values first"
     )
     args = parser.parse_args()
@@ -412,7 +450,7 @@ def main() -> None:
         values = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.enqueue}
         for task in args.tasks:
             for algo in args.algos:
-                path = journal(args.mode, algo, task)
+                path = journal(args.mode, algo, task, args.folder)
                 path.parent.mkdir(parents=True, exist_ok=True)
                 fail_stale_trials(path)
                 warm_start(path, args.mode, algo, task, args.trials)  # the file's own settings stay first
@@ -420,9 +458,9 @@ def main() -> None:
     if args.validate:
         for task in args.tasks:
             for algo in args.algos:
-                if journal(args.mode, algo, task).exists():
+                if journal(args.mode, algo, task, args.folder).exists():
                     chosen, means = validate(
-                        args.mode, algo, task, args.validate, args.validation_seeds, args.steps, args.jobs
+                        args.mode, algo, task, args.validate, args.validation_seeds, args.steps, args.jobs, args.folder
                     )
                     shown = ", ".join(f"trial {number}: {mean:.3f}" for number, mean in means.items())
                     print(f"{args.mode} {algo} {task}: chose trial {chosen} ({shown})", flush=True)
@@ -430,14 +468,16 @@ def main() -> None:
     if args.apply:
         for task in args.tasks:
             for algo in args.algos:
-                if journal(args.mode, algo, task).exists():
-                    print(apply_best(args.mode, algo, task))
+                if journal(args.mode, algo, task, args.folder).exists():
+                    print(apply_best(args.mode, algo, task, folder=args.folder))
         return
     if not args.summary:
         studies = [(algo, task) for task in args.tasks for algo in args.algos]
         with ThreadPoolExecutor(max_workers=args.jobs) as pool:
             runs = [
-                pool.submit(run_study, algo, task, args.mode, args.trials, args.steps, args.logs)
+                pool.submit(
+                    run_study, algo, task, args.mode, args.trials, args.steps, args.logs, args.folder, args.pruner
+                )
                 for algo, task in studies
             ]
             for run in runs:

@@ -154,6 +154,39 @@ def test_tune_commands_keep_the_study_in_its_journal(tmp_path):
     assert command[command.index("--seed") + 1] == "100"  # a tuning seed, disjoint from the evaluation seeds 0-9
     assert "--max-total-trials" in command  # resumable: the trials already in the journal count
     assert tune.summary(tmp_path).count("\n") == 1  # no study there: the header only
+    assert command[command.index("--pruner") + 1] == "median"
+    apart = tune.command("cai", "ThesisTracking-v0", "thesis", 24, 100_000, tmp_path, "kept", "none")
+    assert apart[apart.index("--storage") + 1].endswith("studies/kept/cai__ThesisTracking-v0.log")
+    assert apart[apart.index("--pruner") + 1] == "none"
+    assert apart[apart.index("--study-name") + 1] == "thesis__cai__ThesisTracking-v0"
+
+
+def test_apply_names_a_study_kept_apart_and_its_pruner_in_the_mark(tmp_path, monkeypatch):
+    import shutil
+
+    import optuna
+
+    from benchmarks import tune
+    from sb3_contcontrol.zoo.config import config_file
+    from sb3_contcontrol.zoo.hyperparams_opt import sampler
+
+    monkeypatch.setattr(tune, "STUDIES", tmp_path / "studies")
+    task = "ThesisTrackingObstacle-v0"
+    path = tune.journal("thesis", "cai", task, "kept")
+    assert path == tmp_path / "studies" / "kept" / f"cai__{task}.log"
+    path.parent.mkdir(parents=True)
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    study = optuna.create_study(storage=storage, study_name=f"thesis__cai__{task}", direction="maximize")
+    study.set_user_attr("pruner", "none")
+    trial = study.ask()
+    sampler("cai")(trial, 1, 1, {})
+    study.tell(trial, -300.0)
+    file = tmp_path / "cai.yml"
+    shutil.copy(config_file("cai"), file)
+    tune.apply_best("thesis", "cai", task, file=file, folder="kept")
+    text = file.read_text()
+    assert f"(benchmarks/studies/kept/cai__{task}.log)" in text
+    assert f"python -m benchmarks.tune --mode thesis --folder kept --pruner none --algos cai --tasks {task}" in text
 
 
 def test_tune_queues_the_shipped_settings_once_and_the_zoo_runs_them_first(tmp_path):
