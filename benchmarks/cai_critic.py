@@ -47,7 +47,7 @@ from stable_baselines3.common.utils import polyak_update, update_learning_rate
 from torch import nn
 from torch.nn import functional as F
 
-from benchmarks.learning import append, build_model, load, recorded_entry
+from benchmarks.learning import append, assignment, build_model, load, recorded_entry
 from benchmarks.obstacle import TASK as OBSTACLE
 from benchmarks.obstacle import anatomy
 from benchmarks.tracking import TASK as TRACKING
@@ -233,7 +233,9 @@ def main() -> None:
         default=[0.0],
         help="thesis mode, --critic state: TD(λ) for V, each λ in [0, 1) (0: CAI's TD(0))",
     )
-    parser.add_argument("--set", nargs="*", default=[], help="overrides of the mode's file values as key=json")
+    parser.add_argument(
+        "--set", nargs="*", default=[], type=assignment, help="overrides of the mode's file values as key=json"
+    )
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results/cai-critic-ablation.jsonl"))
     args = parser.parse_args()
@@ -243,7 +245,7 @@ def main() -> None:
         parser.error(f"--trace-lambda takes numbers in [0, 1), got {args.trace_lambda}")
     if any(args.trace_lambda) and (args.mode != "thesis" or args.critic != ["state"]):
         parser.error("--trace-lambda above 0 needs --mode thesis and --critic state")
-    overrides = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.set}
+    overrides = dict(args.set)
 
     todo = runs_to_do(
         load(args.out), args.critic, args.seeds, args.trace_lambda, args.task, args.mode, args.steps, overrides

@@ -45,7 +45,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks.learning import append, load
+from benchmarks.learning import append, assignment, load
 
 CLASSES = ("WireFitting", "ADHDP", "InterpolatingActors", "CAI")
 REFERENCES = ("DDPG",)
@@ -233,7 +233,7 @@ def main() -> None:
     parser.add_argument("--classes", nargs="+", default=list(CLASSES), choices=[*CLASSES, *REFERENCES])
     parser.add_argument("--seeds", type=int, default=5, help="seeds FIRST .. FIRST + N - 1")
     parser.add_argument("--first-seed", type=int, default=0)
-    parser.add_argument("--set", nargs="*", default=[], help="a candidate default, as key=json")
+    parser.add_argument("--set", nargs="*", default=[], type=assignment, help="a candidate default, as key=json")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--out", type=Path, default=RESULTS / "defaults-cartpole.jsonl")
     parser.add_argument("--curve-every", type=int, default=0, help="score the greedy policy every N steps (0: never)")
@@ -241,7 +241,7 @@ def main() -> None:
     if args.curve_every < 0:
         parser.error(f"--curve-every={args.curve_every} is out of range: expected 0 (off) or a number of steps > 0")
 
-    overrides = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.set}
+    overrides = dict(args.set)
     shown = json.dumps(overrides, sort_keys=True)
     todo = plan(load(args.out), args.classes, range(args.first_seed, args.first_seed + args.seeds), overrides)
     print(f"{len(todo)} runs to do", flush=True)

@@ -32,7 +32,7 @@ import gymnasium as gym
 import numpy as np
 
 from benchmarks.configs import THESIS_METHODS
-from benchmarks.learning import append, build_model, load
+from benchmarks.learning import append, assignment, build_model, load
 from benchmarks.obstacle import anatomy
 from benchmarks.tracking import following
 from sb3_contcontrol.envs import DetourPursuitPolicy, GreedyPursuitPolicy
@@ -137,14 +137,16 @@ def main() -> None:
     parser.add_argument("--rounds", type=_positive, default=10, help="DAgger rounds (the first the teacher's)")
     parser.add_argument("--episodes", type=_positive, default=33, help="training episodes per round")
     parser.add_argument("--epochs", type=_positive, default=20, help="passes over the states after each round")
-    parser.add_argument("--set", nargs="*", default=[], help="overrides of the file's values as key=json")
+    parser.add_argument(
+        "--set", nargs="*", default=[], type=assignment, help="overrides of the file's values as key=json"
+    )
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results/distill.jsonl"))
     args = parser.parse_args()
 
     import torch as th
 
     th.set_num_threads(1)
-    overrides = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.set}
+    overrides = dict(args.set)
 
     def key(r: dict) -> tuple:
         settings = json.dumps(r.get("overrides", {}), sort_keys=True)

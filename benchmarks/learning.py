@@ -54,11 +54,27 @@ def build_model(
 
 def add_diagnosis_arguments(parser: argparse.ArgumentParser) -> None:
     """The options the diagnosis scripts (``benchmarks.obstacle``, ``benchmarks.tracking``) share: which
-    methods to train with their shipped settings, on which seeds, in which mode, for how many steps."""
+    methods to train with their shipped settings (or those with ``--set``'s overrides), on which seeds, in
+    which mode, for how many steps."""
     parser.add_argument("--methods", nargs="+", default=["CAI"], choices=[*THESIS_METHODS, *BASELINES])
     parser.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
     parser.add_argument("--mode", default="thesis", choices=["thesis", "replay"], help="the thesis methods' files")
     parser.add_argument("--steps", type=_training_steps, default=100_000, help="training steps per run (> 0)")
+    parser.add_argument("--set", nargs="*", default=[], type=assignment, help="overrides of the files, key=json")
+
+
+def assignment(text: str) -> tuple[str, Any]:
+    """An option's ``NAME=JSON`` (``--set``, ``--env-kwargs``, ``--enqueue``) as (name, value); argparse names
+    the option when it is not one (a string value is quoted for JSON: ``improve_toward='"sampled"'``)."""
+    name, sep, value = text.partition("=")
+    if not sep or not name:
+        raise argparse.ArgumentTypeError(f"{text!r} is not NAME=JSON, e.g. exploration_std=0.2")
+    try:
+        return name, json.loads(value)
+    except json.JSONDecodeError as error:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: {value!r} is not JSON ({error}); a string is quoted twice, e.g. {name}='\"{value}\"'"
+        ) from error
 
 
 def _training_steps(text: str) -> int:
@@ -203,10 +219,18 @@ def main() -> None:
     parser.add_argument("--eval-episodes", type=int, default=10)
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument(
-        "--set", nargs="*", default=[], help="overrides of the file's values as key=json, e.g. exploration_std=0.2"
+        "--set",
+        nargs="*",
+        default=[],
+        type=assignment,
+        help="overrides of the file's values as key=json, e.g. exploration_std=0.2",
     )
     parser.add_argument(
-        "--env-kwargs", nargs="*", default=[], help="training env keywords, e.g. reward_mode='\"failure\"'"
+        "--env-kwargs",
+        nargs="*",
+        default=[],
+        type=assignment,
+        help="training env keywords, e.g. reward_mode='\"failure\"'",
     )
     parser.add_argument("--out", type=Path, default=Path("results/learning.jsonl"))
     parser.add_argument("--summary", action="store_true", help="only print the table of what --out holds")
@@ -215,9 +239,9 @@ def main() -> None:
     from sb3_contcontrol.zoo.config import ConfigError
 
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    overrides = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.set}
+    overrides = dict(args.set)
     if args.env_kwargs:
-        overrides["env_kwargs"] = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.env_kwargs}
+        overrides["env_kwargs"] = dict(args.env_kwargs)
     if not args.summary:
         done = {key(r) for r in load(args.out)}
         try:

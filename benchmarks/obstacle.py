@@ -150,7 +150,7 @@ def main() -> None:
     for method in args.methods:
         mode = args.mode if method in THESIS_METHODS else "replay"
         for seed in args.seeds:
-            model = build_model(method, TASK, seed, None, args.mode)
+            model = build_model(method, TASK, seed, dict(args.set), args.mode)
             if args.teacher > 0 and not hasattr(model, "_exploration_center_action"):
                 parser.error(f"--teacher: {method} is not one of the thesis's methods")
             teach(model, args.teacher, seed, args.steps)

@@ -88,7 +88,7 @@ def main() -> None:
     for method in args.methods:
         mode = args.mode if method in THESIS_METHODS else "replay"
         for seed in args.seeds:
-            model = build_model(method, TASK, seed, None, args.mode)
+            model = build_model(method, TASK, seed, dict(args.set), args.mode)
             model.learn(args.steps)
             print(row(f"{method} {mode}, seed {seed}, {args.steps:,} steps", following(model, args.near)), flush=True)
 

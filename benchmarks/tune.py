@@ -421,6 +421,8 @@ def _solved_share(records: list[dict], number: int | str, counted: set) -> float
 
 
 def main() -> None:
+    from benchmarks.learning import assignment
+
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--algos", nargs="+", default=list(THESIS_ALGOS), choices=THESIS_ALGOS)
     parser.add_argument("--tasks", nargs="+", default=list(THESIS_TASKS), choices=THESIS_TASKS)
@@ -440,14 +442,15 @@ def main() -> None:
         "--pruner", default="median", choices=["median", "none"], help="the zoo's pruner (none: every trial runs out)"
     )
     parser.add_argument(
-        "--enqueue", nargs="+", metavar="NAME=JSON", help="queue the file's settings with these raw values first"
+        "--enqueue",
+        nargs="+",
+        type=assignment,
+        metavar="NAME=JSON",
+        help="queue the file's settings with these raw values first",
     )
     args = parser.parse_args()
     if args.enqueue:
-        for item in args.enqueue:
-            if "=" not in item:
-                parser.error(f"--enqueue {item!r}: expected NAME=JSON, e.g. net_arch='\"64x64\"'")
-        values = {item.split("=", 1)[0]: json.loads(item.split("=", 1)[1]) for item in args.enqueue}
+        values = dict(args.enqueue)
         for task in args.tasks:
             for algo in args.algos:
                 path = journal(args.mode, algo, task, args.folder)

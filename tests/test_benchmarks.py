@@ -117,6 +117,23 @@ def test_a_diverging_run_is_recorded_as_failed(monkeypatch):
     assert "1 diverged" in learning.summarize([record])
 
 
+def test_key_json_options_parse_or_name_the_option(capsys):
+    import argparse
+
+    assert learning.assignment('improve_toward="sampled"') == ("improve_toward", "sampled")
+    kwargs = "dict(net_arch=[64, 64])"
+    assert learning.assignment(f'policy_kwargs="{kwargs}"') == ("policy_kwargs", kwargs)
+    assert learning.assignment("gamma=0.9") == ("gamma", 0.9)
+    parser = argparse.ArgumentParser(prog="learning")
+    learning.add_diagnosis_arguments(parser)
+    assert parser.parse_args(["--set", "gamma=0.9", "n_envs=4"]).set == [("gamma", 0.9), ("n_envs", 4)]
+    for bad, said in (("gamma", "is not NAME=JSON"), ("improve_toward=sampled", "a string is quoted twice")):
+        with pytest.raises(SystemExit):
+            parser.parse_args(["--set", bad])
+        error = capsys.readouterr().err
+        assert "argument --set" in error and said in error, error
+
+
 def test_runs_file_survives_a_last_record_cut_short(tmp_path, capsys):
     out = tmp_path / "runs.jsonl"
     learning.append(out, {"seed": 0})
