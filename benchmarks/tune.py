@@ -334,7 +334,7 @@ def _holds(file: Path, task: str, algo: str, mode: str, params: dict[str, Any]) 
 def validate(
     mode: str, algo: str, task: str, top: int, seeds: list[int], steps: int, jobs: int = 1, folder: str | None = None
 ) -> tuple[int | str, dict[int | str, float]]:
-    """Train the study's ``top`` best trials (and the queued shipped settings) again on other tuning
+    """Train the study's ``top`` best trials (and the queued shipped and enqueued settings) again on other tuning
     seeds, ``benchmarks.learning``'s protocol (10 greedy episodes), and choose the trial with the best
     mean final score (on the cart pole, whose target counts solved runs: the most runs solved, then
     the best mean): one tuning seed per trial favours the lucky trial (docs/benchmarks.md). The runs are kept in
@@ -364,10 +364,12 @@ def validate(
     complete = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
     candidates = sorted(complete, key=lambda t: t.value, reverse=True)[:top]
     # The file's entry competes too: as the trial that holds it (the queued shipped settings, or the
-    # trial an earlier apply wrote), else run as it is. The queued shipped settings compete as well.
+    # trial an earlier apply wrote), else run as it is. The queued shipped settings compete as well, and
+    # so does a point queued with --enqueue (a probe's, whose one run on seed 100 may have been unlucky).
     file = config_file(algo, mode)
     holding = [t for t in complete if _holds(file, task, algo, mode, t.params)]
-    candidates += [t for t in complete if (t in holding or "shipped" in t.user_attrs) and t not in candidates]
+    queued = [t for t in complete if t in holding or "shipped" in t.user_attrs or "enqueued" in t.user_attrs]
+    candidates += [t for t in queued if t not in candidates]
     entry_as_is = not holding
     out = path.with_suffix(".validation.jsonl")
     done = {learning.key(record) for record in learning.load(out)}

@@ -397,6 +397,21 @@ def test_validation_trains_the_top_trials_on_other_tuning_seeds_and_apply_follow
     assert chosen == 1 and rate == 1e-05 and "kept" not in text.split("ThesisTrackingObstacle-v0:")[0]
 
 
+def test_validation_weighs_an_enqueued_point_whatever_its_rank(tmp_path, monkeypatch):
+    from benchmarks import tune
+    from sb3_contcontrol.zoo.hyperparams_opt import sampler
+
+    path, study = _empty_cai_tracking_study(tmp_path, monkeypatch)
+    for value, rate, attrs in ((-1.0, 0.02, {}), (-2.0, 0.01, {}), (-3.0, 1e-5, {"enqueued": {"learning_rate": 1e-5}})):
+        values = {"learning_rate": rate, "lr_schedule": "constant", "actor_rate_ratio": 1.0, "one_minus_gamma": 0.05}
+        study.enqueue_trial({**values, "exploration_std": 0.1, "net_arch": "32", "reward_scale": 1.0}, user_attrs=attrs)
+        trial = study.ask()
+        sampler("cai")(trial, 1, 1, {})
+        study.tell(trial, value)
+    _, means = tune.validate("thesis", "cai", "ThesisTracking-v0", top=1, seeds=[101], steps=200)
+    assert set(means) == {0, 2, "shipped"}  # the best trial, the enqueued one (last), the file's entry
+
+
 def test_cart_pole_validation_chooses_the_trial_that_solves_most_seeds(tmp_path, monkeypatch):
     from benchmarks import tune
     from sb3_contcontrol.zoo.hyperparams_opt import sampler
