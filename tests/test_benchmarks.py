@@ -231,7 +231,11 @@ def test_tune_queues_the_shipped_settings_once_and_the_zoo_runs_them_first(tmp_p
     model, _ = build_model("cai", task, hyperparams=sampled)
     shipped, _ = build_model("cai", task)
     assert model.gamma == pytest.approx(shipped.gamma) and model.reward_scale == pytest.approx(shipped.reward_scale)
-    assert model.exploration_std == pytest.approx(shipped.exploration_std)
+    for progress in (1.0, 0.5):  # σ as a schedule (the obstacle entry's decays from lin_<σ>) or a constant
+        sigmas = [
+            m.exploration_std(progress) if callable(m.exploration_std) else m.exploration_std for m in (model, shipped)
+        ]
+        assert sigmas[0] == pytest.approx(sigmas[1])
     assert convert_params(trial.params) == sampled
 
 
@@ -258,23 +262,28 @@ def test_enqueue_queues_the_file_with_a_probes_values_and_refuses_unknown_names(
 
 
 def test_a_trial_from_before_the_sigma_schedule_holds_only_a_constant_sigma(tmp_path):
+    import re
+
     from benchmarks import tune
     from sb3_contcontrol.zoo.config import config_file, load_entry
     from sb3_contcontrol.zoo.hyperparams_opt import shipped_params
 
     task = "ThesisTrackingObstacle-v0"
-    params = shipped_params(load_entry(config_file("cai"), task), "cai")
-    assert params["exploration_schedule"] == "constant"
-    before = {k: v for k, v in params.items() if k != "exploration_schedule"}
-    assert tune._holds(config_file("cai"), task, "cai", "thesis", before)
     text = config_file("cai").read_text()
-    file = tmp_path / "cai.yml"
-    sigma = f"exploration_std: {load_entry(config_file('cai'), task)['exploration_std']}"
     start = text.index(f"{task}:")
-    file.write_text(text[:start] + text[start:].replace(sigma, f"exploration_std: lin_{params['exploration_std']}", 1))
-    assert load_entry(file, task)["exploration_std"] == f"lin_{params['exploration_std']}"
-    assert not tune._holds(file, task, "cai", "thesis", before)
-    assert tune._holds(file, task, "cai", "thesis", {**params, "exploration_schedule": "linear"})
+    files = {}
+    for name, sigma in (("constant", "0.3"), ("linear", "lin_0.3")):  # the entry with each kind of σ
+        files[name] = tmp_path / f"{name}.yml"
+        files[name].write_text(
+            text[:start] + re.sub(r"exploration_std: \S+", f"exploration_std: {sigma}", text[start:], count=1)
+        )
+    assert load_entry(files["linear"], task)["exploration_std"] == "lin_0.3"
+    params = shipped_params(load_entry(files["constant"], task), "cai")
+    assert params["exploration_schedule"] == "constant"
+    before = {k: v for k, v in params.items() if k != "exploration_schedule"}  # a trial of the older space
+    assert tune._holds(files["constant"], task, "cai", "thesis", before)
+    assert not tune._holds(files["linear"], task, "cai", "thesis", before)
+    assert tune._holds(files["linear"], task, "cai", "thesis", {**params, "exploration_schedule": "linear"})
 
 
 def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monkeypatch):

@@ -28,23 +28,23 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64], activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
-  # Tuned: study thesis__cai__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/cai__ThesisTrackingObstacle-v0.log),
-  # trial 80 of 96, tuning seed 100, values to 4 digits.
+  # Tuned: study thesis__cai__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis-sigma-schedule/cai__ThesisTrackingObstacle-v0.log),
+  # trial 45 of 49, tuning seed 100, values to 4 digits.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
-  # (the top trial on seed 100 alone: 93); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos cai --tasks ThesisTrackingObstacle-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos cai --tasks ThesisTrackingObstacle-v0 --trials 96
+  # (the top trial on seed 100 alone: 47); python -m benchmarks.tune --validate 5 --validation-seeds 101 102 103 104 105 106 --mode thesis --folder thesis-sigma-schedule --pruner none --algos cai --tasks ThesisTrackingObstacle-v0
+  # Command: python -m benchmarks.tune --mode thesis --folder thesis-sigma-schedule --pruner none --algos cai --tasks ThesisTrackingObstacle-v0 --trials 48
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.8742
-  exploration_std: 0.3046
-  learning_rate: 0.02626
-  actor_learning_rate: 0.005618
-  reward_scale: 0.9128
-  improve_toward: sampled  # chosen on tuning seeds 100-108, -1.727 against -1.784 (docs/cai.md)
-  policy_kwargs: "dict(net_arch=[64], activation_fn=nn.ReLU)"
+  gamma: 0.889
+  exploration_std: lin_1.993
+  learning_rate: 0.01544
+  actor_learning_rate: 0.01344
+  reward_scale: 0.7164
+  improve_toward: sampled
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
   # Study thesis__cai__ThesisCartPole-v0 (benchmarks/studies/thesis/cai__ThesisCartPole-v0.log): its best trial of 26
