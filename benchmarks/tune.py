@@ -70,6 +70,16 @@ def tune_flags(mode: str, folder: str | None, pruner: str) -> str:
     )
 
 
+def open_study(path: Path, mode: str, algo: str, task: str) -> Any:
+    """The study ``MODE__ALGO__TASK`` in the journal at ``path``, created when it is not there yet."""
+    import optuna
+
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    return optuna.create_study(
+        storage=storage, study_name=f"{mode}__{algo}__{task}", direction="maximize", load_if_exists=True
+    )
+
+
 def fail_stale_trials(path: Path) -> int:
     """Mark the trials a killed study left RUNNING as FAIL (one process runs a study, so at its start
     any RUNNING trial is stale), so that ``--max-total-trials`` counts only real trials."""
@@ -99,10 +109,7 @@ def warm_start(path: Path, mode: str, algo: str, task: str, trials: int | None =
     from sb3_contcontrol.zoo.hyperparams_opt import shipped_params
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
-    study = optuna.create_study(
-        storage=storage, study_name=f"{mode}__{algo}__{task}", direction="maximize", load_if_exists=True
-    )
+    study = open_study(path, mode, algo, task)
     done = study.get_trials(deepcopy=False)
     if any("shipped" in trial.user_attrs for trial in done) or (trials is not None and len(done) >= trials):
         return False
@@ -134,10 +141,7 @@ def enqueue(path: Path, mode: str, algo: str, task: str, values: dict[str, Any])
         raise ValueError(f"--enqueue {unknown}: not in the search space; its names are {sorted(params)}")
     params.update(values)
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
-    study = optuna.create_study(
-        storage=storage, study_name=f"{mode}__{algo}__{task}", direction="maximize", load_if_exists=True
-    )
+    study = open_study(path, mode, algo, task)
     study.enqueue_trial(params, user_attrs={"enqueued": values})
     return params
 
@@ -146,16 +150,12 @@ def run_study(
     algo: str, task: str, mode: str, trials: int, steps: int, logs: Path, folder: str | None = None,
     pruner: str = "median",
 ) -> str:  # fmt: skip
-    import optuna
 
     path = journal(mode, algo, task, folder)
     path.parent.mkdir(parents=True, exist_ok=True)
     fail_stale_trials(path)
     warm_start(path, mode, algo, task, trials)
-    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
-    study = optuna.create_study(
-        storage=storage, study_name=f"{mode}__{algo}__{task}", direction="maximize", load_if_exists=True
-    )
+    study = open_study(path, mode, algo, task)
     study.set_user_attr("pruner", pruner)  # for apply_best's mark, which gives the command again
     start = time.perf_counter()
     log = path.with_suffix(".out")
