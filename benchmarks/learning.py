@@ -171,7 +171,9 @@ def load(path: Path) -> list[dict]:
 
 def append(path: Path, record: dict) -> None:
     # One short line per write, flushed and synced: a killed run leaves at worst a partial last line,
-    # which load leaves out and the next write cuts off first (it holds no finished record).
+    # which load leaves out and the next write cuts off first (it holds no finished record). One command
+    # writes a file at a time: a second one appending to it at once could find the first one's line
+    # half-written and cut it off.
     if path.exists() and path.stat().st_size > 0:
         text = path.read_bytes()
         if not text.endswith(b"\n"):
