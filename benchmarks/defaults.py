@@ -71,7 +71,7 @@ def defaults_digest(name: str) -> str:
 
     def shaping(method: str) -> dict[str, str]:
         found = constructor_defaults(method)
-        if method != "DDPG":
+        if "algorithm.online" in found:  # the thesis's classes: n_steps=None is resolved by mode
             n_steps = ast.literal_eval(found["algorithm.n_steps"])
             found["resolved.n_steps"] = repr(plain_n_steps(n_steps, ast.literal_eval(found["algorithm.online"])))
         return found

@@ -175,8 +175,11 @@ def append(path: Path, record: dict) -> None:
     # writes a file at a time: a second one appending to it at once could find the first one's line
     # half-written and cut it off.
     if path.exists() and path.stat().st_size > 0:
-        text = path.read_bytes()
-        if not text.endswith(b"\n"):
+        with path.open("rb") as stream:
+            stream.seek(-1, os.SEEK_END)
+            broken = stream.read(1) != b"\n"  # only the last byte is read, unless the last line is cut short
+        if broken:
+            text = path.read_bytes()
             os.truncate(path, text.rfind(b"\n") + 1)
     with path.open("a") as stream:
         stream.write(json.dumps(record) + "\n")

@@ -146,15 +146,22 @@ def enqueue(path: Path, mode: str, algo: str, task: str, values: dict[str, Any])
     return params
 
 
+def prepare(mode: str, algo: str, task: str, trials: int, folder: str | None = None) -> Path:
+    """A study's journal made ready for more trials: its folder made, the trials a killed study left
+    running marked failed, and the file's settings queued once (:func:`warm_start`)."""
+    path = journal(mode, algo, task, folder)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fail_stale_trials(path)
+    warm_start(path, mode, algo, task, trials)
+    return path
+
+
 def run_study(
     algo: str, task: str, mode: str, trials: int, steps: int, logs: Path, folder: str | None = None,
     pruner: str = "median",
 ) -> str:  # fmt: skip
 
-    path = journal(mode, algo, task, folder)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fail_stale_trials(path)
-    warm_start(path, mode, algo, task, trials)
+    path = prepare(mode, algo, task, trials, folder)
     study = open_study(path, mode, algo, task)
     study.set_user_attr("pruner", pruner)  # for apply_best's mark, which gives the command again
     start = time.perf_counter()
@@ -455,10 +462,7 @@ def main() -> None:
         values = dict(args.enqueue)
         for task in args.tasks:
             for algo in args.algos:
-                path = journal(args.mode, algo, task, args.folder)
-                path.parent.mkdir(parents=True, exist_ok=True)
-                fail_stale_trials(path)
-                warm_start(path, args.mode, algo, task, args.trials)  # the file's own settings stay first
+                path = prepare(args.mode, algo, task, args.trials, args.folder)  # the file's settings stay first
                 print(f"{args.mode} {algo} {task}: queued {enqueue(path, args.mode, algo, task, values)}", flush=True)
     if args.validate:
         for task in args.tasks:
