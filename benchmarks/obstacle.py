@@ -21,14 +21,20 @@ detour pursuit's instead of the method's own (the update rules are untouched, an
 the method's own greedy policy, taught or not). A method
 that learns the detour once its experience holds detours, but not from its own exploration, is
 limited by discovery, not by what its networks can represent.
+
+``--sigma-shape`` asks whether the shape of σ's decay matters: the run's σ starts where the entry's
+``lin_<σ0>`` starts and follows ``power:K`` (σ0 p^K, p the remaining share of the run: K = 1 is the
+file's linear decay), ``fraction:F`` (linear, reaching 0 when a share F of the run is done, then 0)
+or ``floor:X`` (linear from σ0 to X at the run's end). The update rules are untouched.
 """
 
 import argparse
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from stable_baselines3.common.utils import LinearSchedule
 
 from benchmarks.configs import THESIS_METHODS
 from benchmarks.learning import add_diagnosis_arguments, build_model
@@ -120,6 +126,46 @@ def teach(model: Any, share: float, seed: int, steps: int) -> None:
     model._exploration_center_action = center
 
 
+SIGMA_SHAPES = ("power", "fraction", "floor")
+
+
+def sigma_shape(text: str) -> tuple[str, float]:
+    """``--sigma-shape``'s ``KIND:VALUE`` (argparse names the option when it is not one)."""
+    kind, _, value = text.partition(":")
+    try:
+        number = float(value)
+    except ValueError:
+        number = float("nan")
+    valid = {"power": number > 0, "fraction": 0 < number <= 1, "floor": number >= 0}
+    if kind not in valid or not valid[kind]:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not a shape: expected power:K (K > 0), fraction:F (F in (0, 1]) or floor:X (X >= 0)"
+        )
+    return kind, number
+
+
+def shaped_sigma(kind: str, value: float, initial: float) -> Callable[[float], float]:
+    """σ as a function of the remaining progress p (1 at the start, 0 at the end), from ``initial``:
+    σ0 p^K, σ0 max(0, 1 - (1 - p) / F), or X + (σ0 - X) p."""
+    if kind == "power":
+        return lambda progress: initial * progress**value
+    if kind == "fraction":
+        return lambda progress: initial * max(0.0, 1.0 - (1.0 - progress) / value)
+    if kind == "floor":
+        return lambda progress: value + (initial - value) * progress
+    raise ValueError(f"sigma shape {kind!r} is unknown: expected one of {SIGMA_SHAPES}")
+
+
+def reshape_sigma(model: Any, kind: str, value: float) -> None:
+    """Give ``model``'s Gaussian exploration σ the shape ``kind:value``, from the σ0 its ``lin_<σ0>`` starts at."""
+    if not isinstance(getattr(model, "exploration_std", None), LinearSchedule):
+        raise ValueError(
+            f"--sigma-shape needs exploration_std as 'lin_<σ0>' (a linear decay to reshape), "
+            f"got {getattr(model, 'exploration_std', None)!r}"
+        )
+    model.exploration_std_schedule = shaped_sigma(kind, value, model.exploration_std(1.0))
+
+
 def row(name: str, result: dict[str, float]) -> str:
     return (
         f"| {name} | {result['score']:.3f} | {100 * result['behind_share']:.0f}% | {result['behind_distance']:.2f} "
@@ -132,6 +178,9 @@ def main() -> None:
     add_diagnosis_arguments(parser)
     parser.add_argument("--teacher", type=float, default=0.0, help="share of training episodes detour pursuit leads")
     parser.add_argument("--trace", action="store_true", help="also print each policy's steps behind the wall")
+    parser.add_argument(
+        "--sigma-shape", type=sigma_shape, help="σ's decay from the entry's lin_<σ0>: power:K, fraction:F or floor:X"
+    )
     args = parser.parse_args()
 
     import torch as th
@@ -154,9 +203,15 @@ def main() -> None:
             if args.teacher > 0 and not hasattr(model, "_exploration_center_action"):
                 parser.error(f"--teacher: {method} is not one of the thesis's methods")
             teach(model, args.teacher, seed, args.steps)
+            if args.sigma_shape:
+                try:
+                    reshape_sigma(model, *args.sigma_shape)
+                except ValueError as error:
+                    parser.error(f"{method}: {error}")
             model.learn(args.steps)
             taught = f", taught in {100 * args.teacher:.0f}% of the episodes" if args.teacher > 0 else ""
-            name = f"{method} {mode}, seed {seed}{taught}"
+            shaped = f", σ {':'.join(map(str, args.sigma_shape))}" if args.sigma_shape else ""
+            name = f"{method} {mode}, seed {seed}{taught}{shaped}"
             print(row(name, anatomy(model)), flush=True)
             if args.trace:
                 traces.append((name, behind_the_wall(model)))

@@ -896,3 +896,37 @@ def test_the_traced_cai_ablation_refuses_replay_mode_and_lambdas_outside_0_1():
         TracedCAI.from_cai(CAI("MlpPolicy", "ThesisTracking-v0", **CAI.presets["thesis"]), 1.0)
     with pytest.raises(ValueError, match="thesis mode"):
         TracedCAI.from_cai(CAI("MlpPolicy", "ThesisTracking-v0", **CAI.presets["replay"]), 0.5)
+
+
+def test_sigma_shapes_follow_their_formulas_from_the_files_start():
+    import argparse
+
+    from benchmarks.obstacle import TASK, reshape_sigma, shaped_sigma, sigma_shape
+    from sb3_contcontrol import CAI
+
+    for progress in (1.0, 0.6, 0.25, 0.0):
+        assert shaped_sigma("power", 1.0, 2.0)(progress) == pytest.approx(2.0 * progress)
+        assert shaped_sigma("power", 2.0, 2.0)(progress) == pytest.approx(2.0 * progress**2)
+        assert shaped_sigma("fraction", 0.5, 2.0)(progress) == pytest.approx(max(0.0, 2.0 * (progress - 0.5) / 0.5))
+        assert shaped_sigma("floor", 0.1, 2.0)(progress) == pytest.approx(0.1 + 1.9 * progress)
+    assert sigma_shape("fraction:0.8") == ("fraction", 0.8)
+    for bad in ("fraction:0", "fraction:1.5", "power:-1", "floor:-0.1", "cosine:1", "power"):
+        with pytest.raises(argparse.ArgumentTypeError, match="power:K"):
+            sigma_shape(bad)
+
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class Sigmas(BaseCallback):
+        def _on_step(self) -> bool:
+            seen.append(self.model._exploration_sigma)
+            return True
+
+    seen: list[float] = []
+    model = CAI("MlpPolicy", TASK, online=True, learning_starts=0, exploration_std="lin_1.5", seed=0)
+    reshape_sigma(model, "fraction", 0.5)
+    model.learn(300, callback=Sigmas())  # the run's σ: from 1.5 at its start to 0 at its middle, then 0
+    assert seen[0] == pytest.approx(1.5 * (1 - 2 / 300), abs=0.02)
+    assert seen[74] == pytest.approx(0.75, abs=0.02) and seen[160:] == [0.0] * 140
+    constant = CAI("MlpPolicy", TASK, online=True, learning_starts=0, exploration_std=0.3, seed=0)
+    with pytest.raises(ValueError, match="lin_"):
+        reshape_sigma(constant, "power", 2.0)
