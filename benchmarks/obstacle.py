@@ -34,7 +34,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from stable_baselines3.common.utils import LinearSchedule
+from stable_baselines3.common.utils import FloatSchedule, LinearSchedule
 
 from benchmarks.configs import THESIS_METHODS
 from benchmarks.learning import add_diagnosis_arguments, build_model
@@ -126,7 +126,11 @@ def teach(model: Any, share: float, seed: int, steps: int) -> None:
     model._exploration_center_action = center
 
 
-SIGMA_SHAPES = ("power", "fraction", "floor")
+SIGMA_SHAPES: dict[str, Callable[[float], bool]] = {  # each shape and the values it takes
+    "power": lambda k: k > 0,
+    "fraction": lambda f: 0 < f <= 1,
+    "floor": lambda x: x >= 0,
+}
 
 
 def sigma_shape(text: str) -> tuple[str, float]:
@@ -136,8 +140,7 @@ def sigma_shape(text: str) -> tuple[str, float]:
         number = float(value)
     except ValueError:
         number = float("nan")
-    valid = {"power": number > 0, "fraction": 0 < number <= 1, "floor": number >= 0}
-    if kind not in valid or not valid[kind]:
+    if kind not in SIGMA_SHAPES or not SIGMA_SHAPES[kind](number):
         raise argparse.ArgumentTypeError(
             f"{text!r} is not a shape: expected power:K (K > 0), fraction:F (F in (0, 1]) or floor:X (X >= 0)"
         )
@@ -153,7 +156,7 @@ def shaped_sigma(kind: str, value: float, initial: float) -> Callable[[float], f
         return lambda progress: initial * max(0.0, 1.0 - (1.0 - progress) / value)
     if kind == "floor":
         return lambda progress: value + (initial - value) * progress
-    raise ValueError(f"sigma shape {kind!r} is unknown: expected one of {SIGMA_SHAPES}")
+    raise ValueError(f"sigma shape {kind!r} is unknown: expected one of {tuple(SIGMA_SHAPES)}")
 
 
 def reshape_sigma(model: Any, kind: str, value: float) -> None:
@@ -163,7 +166,9 @@ def reshape_sigma(model: Any, kind: str, value: float) -> None:
             f"--sigma-shape needs exploration_std as 'lin_<σ0>' (a linear decay to reshape), "
             f"got {getattr(model, 'exploration_std', None)!r}"
         )
-    model.exploration_std_schedule = shaped_sigma(kind, value, model.exploration_std(1.0))
+    # σ and its schedule as the model's own setup makes them from a schedule given to the constructor
+    model.exploration_std = shaped_sigma(kind, value, model.exploration_std(1.0))
+    model.exploration_std_schedule = FloatSchedule(model.exploration_std)
 
 
 def row(name: str, result: dict[str, float]) -> str:

@@ -160,7 +160,6 @@ def run_study(
     algo: str, task: str, mode: str, trials: int, steps: int, logs: Path, folder: str | None = None,
     pruner: str = "median",
 ) -> str:  # fmt: skip
-
     path = prepare(mode, algo, task, trials, folder)
     study = open_study(path, mode, algo, task)
     study.set_user_attr("pruner", pruner)  # for apply_best's mark, which gives the command again
