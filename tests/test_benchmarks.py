@@ -306,8 +306,8 @@ def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monke
     sampler("cai")(shipped, 1, 1, {})  # the queued values, through the sampler's names
     study.tell(shipped, 500.0)
     tuned = {"learning_rate": 0.0123456, "lr_schedule": "linear", "actor_rate_ratio": 0.5, "one_minus_gamma": 0.0203456,
-             "exploration_std": 0.2, "exploration_schedule": "constant", "net_arch": "128", "reward_scale": 3.0,
-             "activation_fn": "relu"}  # fmt: skip
+             "exploration_std": 0.2, "exploration_schedule": "constant", "net_arch": "128",
+             "critic_net_arch": "128x128", "reward_scale": 3.0, "activation_fn": "relu"}  # fmt: skip
     study.enqueue_trial(tuned)
     trial = study.ask()
     sampler("cai")(trial, 1, 1, {})
@@ -322,7 +322,7 @@ def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monke
     assert entry["learning_rate"] == "lin_0.01235" and entry["actor_learning_rate"] == "lin_0.006173"
     assert entry["gamma"] == 0.9797  # to 4 digits, which leaves 1 - γ two: the file still holds the trial
     assert tune._holds(file, "ThesisCartPole-v0", "cai", "thesis", trial.params)
-    assert entry["policy_kwargs"] == "dict(net_arch=[128], activation_fn=nn.ReLU)"
+    assert entry["policy_kwargs"] == "dict(net_arch=dict(pi=[128], vf=[128, 128]), activation_fn=nn.ReLU)"
     assert entry["env_kwargs"] == {"reward_mode": "survival"}  # what the trial does not set stays
     assert "# Tuned: study thesis__cai__ThesisCartPole-v0" in file.read_text()
     assert load_entry(file, "ThesisTracking-v0") == load_entry(config_file("cai"), "ThesisTracking-v0")

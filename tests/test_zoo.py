@@ -253,6 +253,27 @@ def test_a_warm_start_keeps_cais_target_action():
     assert "improve_toward" not in shipped_params(entry, "adhdp")  # CAI's own
 
 
+def test_the_space_sizes_cais_critic_apart_and_a_trial_from_before_keeps_one_size():
+    entry = {"learning_rate": 0.03, "gamma": 0.9, "exploration_std": 0.1}
+    split = {**entry, "policy_kwargs": "dict(net_arch=dict(pi=[64, 64], vf=[128, 128]))"}
+    params = shipped_params(split, "cai")
+    assert (params["net_arch"], params["critic_net_arch"]) == ("64x64", "128x128")
+    assert convert_params(params)["policy_kwargs"]["net_arch"] == {"pi": [64, 64], "vf": [128, 128]}
+    same = shipped_params({**entry, "policy_kwargs": "dict(net_arch=[64])"}, "cai-var")
+    assert (same["net_arch"], same["critic_net_arch"]) == ("64", "64")
+    assert convert_params(same)["policy_kwargs"]["net_arch"] == [64]  # one size: a list, as the file writes it
+    before = {k: v for k, v in same.items() if k != "critic_net_arch"}  # a trial of the older space
+    assert convert_params({**before, "net_arch": "128"})["policy_kwargs"]["net_arch"] == [128]
+    assert "critic_net_arch" not in shipped_params({**entry, "policy_kwargs": "dict(net_arch=[64])"}, "adhdp")
+    with pytest.raises(ValueError, match="CAI only"):
+        shipped_params({**entry, "policy_kwargs": "dict(net_arch=dict(pi=[64], qf=[64]))"}, "adhdp")
+    with pytest.raises(ValueError, match="critic_net_arch"):
+        shipped_params({**entry, "policy_kwargs": "dict(net_arch=dict(pi=[64], vf=[96]))"}, "cai")
+    trial = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=0)).ask()
+    sampler("cai", True)(trial, 1, 1, {})
+    assert trial.distributions["critic_net_arch"].choices == (*trial.distributions["net_arch"].choices, "128x128")
+
+
 # ---- one source of truth --------------------------------------------------------------------
 
 

@@ -124,9 +124,14 @@ def policy_kwargs_text(policy_kwargs: dict[str, Any], float_format: str = "r") -
             return f"nn.{value.__name__}"
         if isinstance(value, float):
             return format(value, float_format) if float_format != "r" else repr(value)
+        if isinstance(value, dict) and all(isinstance(key, str) and key.isidentifier() for key in value):
+            return keywords(value)  # e.g. net_arch=dict(pi=[64, 64], vf=[128, 128]), as SB3 writes it
         return repr(value)
 
-    return "dict(" + ", ".join(f"{key}={literal(value)}" for key, value in policy_kwargs.items()) + ")"
+    def keywords(values: dict[str, Any]) -> str:
+        return "dict(" + ", ".join(f"{key}={literal(value)}" for key, value in values.items()) + ")"
+
+    return keywords(policy_kwargs)
 
 
 def _literal(node: ast.AST) -> Any:

@@ -13,7 +13,7 @@ every method
     ε-greedy instead: ``exploration_final_eps`` log-uniform in [0.001, 0.1] and
     ``exploration_fraction`` in [0.1, 1] (ε decays exponentially from 1)
     ``net_arch``: one of [32], [64], [128], [64, 64] (thesis mode) or [64, 64], [256, 256],
-    [400, 300] (replay mode)
+    [400, 300] (replay mode); for CAI and CACLA+Var the actor's only (below)
     ``reward_scale`` log-uniform in [0.1, 300] (the value scale, see docs/common.md)
     the hidden units' ``activation_fn`` tanh or relu
     replay mode: ``batch_size`` 2^5 .. 2^9, ``tau`` log-uniform in [0.001, 0.05]
@@ -21,6 +21,8 @@ the methods with an actor (all but Wire Fitting)
     β/α (``actor_rate_ratio``) log-uniform in [0.01, 1]; β follows α's schedule
 CAI and CACLA+Var
     ``improve_toward`` executed or sampled (the actor's target action, before or after the clip)
+    ``critic_net_arch``: the critic's hidden sizes, drawn apart from the actor's: thesis mode's
+    sizes and [128, 128], or replay mode's (trials from before the key gave both networks ``net_arch``)
 CACLA+Var
     ``variance_rate`` (β_v) log-uniform in [1e-4, 0.1]
 Wire Fitting
@@ -45,12 +47,14 @@ NET_ARCHS = {
     "64": [64],
     "128": [128],
     "64x64": [64, 64],
+    "128x128": [128, 128],
     "256x256": [256, 256],
     "400x300": [400, 300],
 }
 ACTIVATIONS = {"tanh": "Tanh", "relu": "ReLU"}  # names in torch.nn
 THESIS_NET_ARCHS = ("32", "64", "128", "64x64")
 REPLAY_NET_ARCHS = ("64x64", "256x256", "400x300")
+THESIS_CRITIC_NET_ARCHS = (*THESIS_NET_ARCHS, "128x128")  # CAI's state-value critic (docs/cai.md, session 32)
 
 
 def convert_params(params: dict[str, Any]) -> dict[str, Any]:
@@ -66,7 +70,11 @@ def convert_params(params: dict[str, Any]) -> dict[str, Any]:
     hyperparams["gamma"] = 1 - params.pop("one_minus_gamma")
     if "batch_size_pow" in params:
         hyperparams["batch_size"] = 2 ** params.pop("batch_size_pow")
-    policy_kwargs: dict[str, Any] = {"net_arch": NET_ARCHS[params.pop("net_arch")]}
+    net_arch: Any = NET_ARCHS[params.pop("net_arch")]
+    if "critic_net_arch" in params:  # CAI's critic, sized apart (SB3's dict(pi=..., vf=...))
+        critic = NET_ARCHS[params.pop("critic_net_arch")]
+        net_arch = net_arch if critic == net_arch else {"pi": net_arch, "vf": critic}
+    policy_kwargs: dict[str, Any] = {"net_arch": net_arch}
     for name in ("n_wires", "smoothing", "relative_smoothing", "interpolation_points", "weight_function"):
         if name in params:
             policy_kwargs[name] = params.pop(name)
@@ -113,6 +121,7 @@ def sample_params(
         trial.suggest_float("tau", 0.001, 0.05, log=True)
     if algo in ("cai", "cai-var"):
         trial.suggest_categorical("improve_toward", ["executed", "sampled"])
+        trial.suggest_categorical("critic_net_arch", list(THESIS_CRITIC_NET_ARCHS if online else REPLAY_NET_ARCHS))
     if algo == "cai-var":
         trial.suggest_float("variance_rate", 1e-4, 0.1, log=True)
     if algo == "wf":
@@ -199,10 +208,16 @@ def shipped_params(
     elif exploration == "epsilon_greedy":
         params["exploration_final_eps"] = float(defaults["exploration_final_eps"])
         params["exploration_fraction"] = float(defaults["exploration_fraction"])
-    arch = {tuple(value): key for key, value in NET_ARCHS.items()}.get(tuple(policy_defaults.get("net_arch") or ()))
-    if arch is None:
-        raise ValueError(f"net_arch={policy_defaults.get('net_arch')!r} is not one of {list(NET_ARCHS.values())}")
-    params["net_arch"] = arch
+    archs = {tuple(value): key for key, value in NET_ARCHS.items()}
+    net_arch = policy_defaults.get("net_arch") or ()
+    actor, critic = (net_arch.get("pi"), net_arch.get("vf")) if isinstance(net_arch, dict) else (net_arch, net_arch)
+    if isinstance(net_arch, dict) and algo not in ("cai", "cai-var"):
+        raise ValueError(f"net_arch={net_arch!r}: the search space sizes the critic apart for CAI only")
+    for name, sizes in (("net_arch", actor), ("critic_net_arch", critic)):
+        if tuple(sizes or ()) not in archs:
+            raise ValueError(f"{name}={list(sizes or ())!r} is not one of {list(NET_ARCHS.values())}")
+        if name == "net_arch" or algo in ("cai", "cai-var"):
+            params[name] = archs[tuple(sizes)]
     params["reward_scale"] = float(defaults["reward_scale"])
     names = {getattr(nn, name): key for key, name in ACTIVATIONS.items()}
     activation = policy_defaults["activation_fn"]
