@@ -930,3 +930,40 @@ def test_sigma_shapes_follow_their_formulas_from_the_files_start():
     constant = CAI("MlpPolicy", TASK, online=True, learning_starts=0, exploration_std=0.3, seed=0)
     with pytest.raises(ValueError, match="lin_"):
         reshape_sigma(constant, "power", 2.0)
+
+
+def test_the_reference_cacla_follows_its_two_rules():
+    """benchmarks.cacla_reference, the independent CAI: the critic takes θ_V ← θ_V + α δ ∇V(s) always, the
+    actor θ_A ← θ_A + β (u - A(s)) ∇A(s) only when δ > 0 (δ from before the critic's step)."""
+    import gymnasium as gym
+    import torch as th
+
+    from benchmarks.cacla_reference import ReferenceCACLA, from_entry
+
+    env = gym.make("ThesisTrackingObstacle-v0")
+    learner = ReferenceCACLA(env, 0.9, 0.1, 0.05, 1.0, True, 0.5, [8], [8], seed=3)
+    obs, next_obs = np.full(4, 0.1, np.float32), np.full(4, -0.2, np.float32)
+    target = np.array([0.7, -0.4], np.float32)
+    for reward, moves in ((-10.0, False), (10.0, True)):
+        actor = [p.detach().clone() for p in learner.actor.parameters()]
+        critic = [p.detach().clone() for p in learner.critic.parameters()]
+        s = th.as_tensor(obs)
+        value = learner.critic(s).squeeze()
+        gradients = th.autograd.grad(value, list(learner.critic.parameters()))
+        expected_delta = 0.5 * reward + 0.9 * float(learner.critic(th.as_tensor(next_obs))) - float(value)
+        output = learner.actor(s)
+        actor_gradients = th.autograd.grad(
+            (th.as_tensor(target) - output.detach()).dot(output), list(learner.actor.parameters())
+        )
+        delta = learner.update(obs, target, reward, next_obs, terminated=False)
+        assert delta == pytest.approx(expected_delta, rel=1e-5) and (delta > 0) == moves
+        for before, after, gradient in zip(critic, learner.critic.parameters(), gradients, strict=True):
+            assert th.allclose(after, before + 0.1 * delta * gradient, atol=1e-6)
+        for before, after, gradient in zip(actor, learner.actor.parameters(), actor_gradients, strict=True):
+            assert th.allclose(after, before + 0.05 * gradient * moves, atol=1e-6)
+    value = float(learner.critic(th.as_tensor(obs)))
+    assert learner.update(obs, target, 1.0, next_obs, terminated=True) == pytest.approx(0.5 - value, rel=1e-5)
+    with pytest.raises(ValueError, match="variance"):
+        from_entry({"online": True, "learning_rate": 0.01, "variance": True}, env, 0)
+    with pytest.raises(ValueError, match="constant rate"):
+        from_entry({"online": True, "learning_rate": "lin_0.01"}, env, 0)
