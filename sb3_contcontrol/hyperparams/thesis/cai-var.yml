@@ -20,19 +20,25 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisTrackingObstacle-v0:
-  # Study thesis__cai-var__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/cai-var__ThesisTrackingObstacle-v0.log): its best trial of 24
-  # (trial 0, tuning seed 100) is these settings, queued first; kept as they are.
-  # Command: python -m benchmarks.tune --mode thesis --algos cai-var --tasks ThesisTrackingObstacle-v0 --trials 24
+  # Tuned: study thesis__cai-var__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis-critic-size/cai-var__ThesisTrackingObstacle-v0.log),
+  # trial 29 of 48, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
+  # (the top trial on seed 100 alone: 29); python -m benchmarks.tune --validate 5 --validation-seeds 101 102 103 104 105 106 --mode thesis --folder thesis-critic-size --pruner none --algos cai-var --tasks ThesisTrackingObstacle-v0
+  # Command: python -m benchmarks.tune --mode thesis --folder thesis-critic-size --pruner none --algos cai-var --tasks ThesisTrackingObstacle-v0 --trials 48
   policy: MlpPolicy
   variance: true  # CACLA+Var
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.95
-  exploration_std: 0.1
-  learning_rate: lin_0.03
-  policy_kwargs: "dict(net_arch=[64])"
+  gamma: 0.8407
+  exploration_std: lin_0.8107
+  learning_rate: 0.022
+  actor_learning_rate: 0.007587
+  reward_scale: 0.3908
+  improve_toward: sampled
+  variance_rate: 0.0001829
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
   # Study thesis__cai-var__ThesisCartPole-v0 (benchmarks/studies/thesis/cai-var__ThesisCartPole-v0.log): its chosen trial of 25
