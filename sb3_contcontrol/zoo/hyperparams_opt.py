@@ -55,6 +55,7 @@ ACTIVATIONS = {"tanh": "Tanh", "relu": "ReLU"}  # names in torch.nn
 THESIS_NET_ARCHS = ("32", "64", "128", "64x64")
 REPLAY_NET_ARCHS = ("64x64", "256x256", "400x300")
 THESIS_CRITIC_NET_ARCHS = (*THESIS_NET_ARCHS, "128x128")  # CAI's state-value critic (docs/cai.md, session 32)
+CRITIC_APART = ("cai", "cai-var")  # the algorithms whose critic the space sizes apart from the actor
 
 
 def convert_params(params: dict[str, Any]) -> dict[str, Any]:
@@ -121,6 +122,7 @@ def sample_params(
         trial.suggest_float("tau", 0.001, 0.05, log=True)
     if algo in ("cai", "cai-var"):
         trial.suggest_categorical("improve_toward", ["executed", "sampled"])
+    if algo in CRITIC_APART:
         trial.suggest_categorical("critic_net_arch", list(THESIS_CRITIC_NET_ARCHS if online else REPLAY_NET_ARCHS))
     if algo == "cai-var":
         trial.suggest_float("variance_rate", 1e-4, 0.1, log=True)
@@ -211,12 +213,12 @@ def shipped_params(
     archs = {tuple(value): key for key, value in NET_ARCHS.items()}
     net_arch = policy_defaults.get("net_arch") or ()
     actor, critic = (net_arch.get("pi"), net_arch.get("vf")) if isinstance(net_arch, dict) else (net_arch, net_arch)
-    if isinstance(net_arch, dict) and algo not in ("cai", "cai-var"):
+    if isinstance(net_arch, dict) and algo not in CRITIC_APART:
         raise ValueError(f"net_arch={net_arch!r}: the search space sizes the critic apart for CAI only")
     for name, sizes in (("net_arch", actor), ("critic_net_arch", critic)):
         if tuple(sizes or ()) not in archs:
             raise ValueError(f"{name}={list(sizes or ())!r} is not one of {list(NET_ARCHS.values())}")
-        if name == "net_arch" or algo in ("cai", "cai-var"):
+        if name == "net_arch" or algo in CRITIC_APART:
             params[name] = archs[tuple(sizes)]
     params["reward_scale"] = float(defaults["reward_scale"])
     names = {getattr(nn, name): key for key, name in ACTIVATIONS.items()}
