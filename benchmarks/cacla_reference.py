@@ -209,9 +209,14 @@ def main() -> None:
     args = parser.parse_args()
     if args.steps <= 0:
         parser.error(f"--steps {args.steps}: expected a number of steps > 0")
+    if args.jobs <= 0:
+        parser.error(f"--jobs {args.jobs}: expected a number of processes > 0")
     overrides = dict(args.set)
     settings = entry("CAI", args.task, overrides)
-    from_entry(settings, gym.make(args.task), 0)  # refuse what the reference does not implement, before any run
+    try:  # refuse what the reference does not implement, before any run
+        from_entry(settings, gym.make(args.task), 0)
+    except ValueError as error:
+        parser.error(str(error))
     wanted = {seed: (args.task, seed, args.steps, json.dumps(settings, sort_keys=True)) for seed in args.seeds}
     done = {key(record) for record in load(args.out)}
     todo = [seed for seed in args.seeds if wanted[seed] not in done]
