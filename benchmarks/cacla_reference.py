@@ -5,9 +5,10 @@
 Thesis-mode CAI stops near -1.1 a step on the obstacle task, short of the issue's -1.0. To tell the
 method from the implementation, this script trains a second, independent CAI: one short loop in plain
 PyTorch (autograd and ``torch.optim.SGD``), none of the package's code (no SB3 algorithm, no closed-form
-gradients, no exploration or schedule helpers), with the hyperparameters of the shipped thesis-mode entry
-(``--task``'s, read from ``hyperparams/thesis/cai.yml``; ``--set`` overrides them as ``benchmarks.learning``'s
-does). Each step, with σ_t = σ0 (1 - t / T) (the file's ``lin_σ0``):
+gradients, no exploration or schedule helpers; SB3's ``create_mlp`` stacks the layers), with the
+hyperparameters of the shipped thesis-mode entry (``--task``'s, read from ``hyperparams/thesis/cai.yml``;
+``--set`` overrides them as ``benchmarks.learning``'s does). Each step, with σ_t = σ0 (1 - t / T)
+(the file's ``lin_σ0``):
 
     sample  u = clip(A(s)) + N(0, σ_t²),  executed a = clip(u)
     δ = c r + γ (1 - terminated) V(s') - V(s)          (c: the reward scale; a time-limit end bootstraps)
@@ -34,20 +35,12 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import torch as th
+from stable_baselines3.common.torch_layers import create_mlp
 from torch import nn
 
 from benchmarks.learning import append, assignment, entry, load
 
 TASKS = ("ThesisTrackingObstacle-v0", "ThesisTracking-v0")
-
-
-def network(inputs: int, hidden: list[int], outputs: int, activation: type[nn.Module]) -> nn.Sequential:
-    """An MLP with ``hidden`` layers of ``activation`` units and a linear output."""
-    layers: list[nn.Module] = []
-    for size in hidden:
-        layers += [nn.Linear(inputs, size), activation()]
-        inputs = size
-    return nn.Sequential(*layers, nn.Linear(inputs, outputs))
 
 
 class ReferenceCACLA:
@@ -89,8 +82,8 @@ class ReferenceCACLA:
         th.manual_seed(seed)
         self.rng = np.random.default_rng(seed)
         n_obs, n_act = env.observation_space.shape[0], env.action_space.shape[0]
-        self.actor = network(n_obs, actor_hidden, n_act, activation)
-        self.critic = network(n_obs, critic_hidden, 1, activation)
+        self.actor = nn.Sequential(*create_mlp(n_obs, n_act, actor_hidden, activation))  # linear outputs
+        self.critic = nn.Sequential(*create_mlp(n_obs, 1, critic_hidden, activation))
         self.actor_sgd = th.optim.SGD(self.actor.parameters(), lr=actor_lr)
         self.critic_sgd = th.optim.SGD(self.critic.parameters(), lr=critic_lr)
 
@@ -217,7 +210,9 @@ def main() -> None:
         from_entry(settings, gym.make(args.task), 0)
     except ValueError as error:
         parser.error(str(error))
-    wanted = {seed: (args.task, seed, args.steps, json.dumps(settings, sort_keys=True)) for seed in args.seeds}
+    wanted = {
+        seed: key({"task": args.task, "seed": seed, "steps": args.steps, "settings": settings}) for seed in args.seeds
+    }
     done = {key(record) for record in load(args.out)}
     todo = [seed for seed in args.seeds if wanted[seed] not in done]
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
