@@ -266,9 +266,13 @@ def main() -> None:
     for r in records:
         task, mode, critic, settings = group(r)
         print(f"| {critic} | {task} | {mode} | {settings} | {r['seed']} | {r['score']:.3f} | {details(r)} |")
-        scores.setdefault(group(r), []).append(r["score"])
-    for (task, mode, critic, settings), values in scores.items():
-        print(f"{task} {mode} {critic} {settings}: mean {np.mean(values):.3f} over {len(values)} seeds")
+        # runs of the same overrides on an earlier file's entry are averaged apart from today's
+        ran = (json.dumps(r.get("settings"), sort_keys=True), json.dumps(r["overrides"], sort_keys=True))
+        scores.setdefault((*group(r), *ran), []).append(r["score"])
+    for (task, mode, critic, settings, used, changes), values in scores.items():
+        current = json.loads(used) == recorded_entry("CAI", task, json.loads(changes), mode)
+        when = "" if current else " (an earlier entry of the file)"
+        print(f"{task} {mode} {critic} {settings}{when}: mean {np.mean(values):.3f} over {len(values)} seeds")
 
 
 def key(record: dict) -> tuple:
