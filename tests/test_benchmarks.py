@@ -967,3 +967,44 @@ def test_the_reference_cacla_follows_its_two_rules():
         from_entry({"online": True, "learning_rate": 0.01, "variance": True}, env, 0)
     with pytest.raises(ValueError, match="constant rate"):
         from_entry({"online": True, "learning_rate": "lin_0.01"}, env, 0)
+
+
+def test_the_actor_averages_are_the_means_of_the_steps_they_cover():
+    """benchmarks.actor_average: the uniform mean from step k is the mean of the actor's parameters after
+    steps k+1, ..., T; the moving average at rate r is p_1, then (1 - r) m + r p_t; scoring with an average
+    puts the actor's own parameters back."""
+    import torch as th
+    from stable_baselines3.common.callbacks import BaseCallback, CallbackList
+
+    from benchmarks.actor_average import ActorAverages, scored_with
+    from sb3_contcontrol import CAI
+
+    class Record(BaseCallback):
+        def __init__(self) -> None:
+            super().__init__()
+            self.seen: list[list[th.Tensor]] = []
+
+        def _on_step(self) -> bool:
+            self.seen.append([p.detach().clone() for p in self.model.policy.actor.parameters()])
+            return True
+
+    model = CAI("MlpPolicy", "ThesisCartPole-v0", **CAI.presets["thesis"], policy_kwargs=dict(net_arch=[4]), seed=0)
+    averages, record = ActorAverages([0, 150], [0.3]), Record()
+    model.learn(200, callback=CallbackList([averages, record]))
+    assert len(record.seen) == 200 and not th.equal(record.seen[150][-1], record.seen[-1][-1])
+    for start in (0, 150):
+        expected = [th.stack([step[i] for step in record.seen[start:]]).mean(0) for i in range(len(record.seen[0]))]
+        for got, want in zip(averages.uniform(start), expected, strict=True):
+            assert th.allclose(got, want, atol=1e-6)
+    moving = [p.clone() for p in record.seen[0]]
+    for step in record.seen[1:]:
+        moving = [(1 - 0.3) * m + 0.3 * p for m, p in zip(moving, step, strict=True)]
+    for got, want in zip(averages.ema[0.3], moving, strict=True):
+        assert th.allclose(got, want, atol=1e-6)
+    own = [p.detach().clone() for p in model.policy.actor.parameters()]
+    zeros = [th.zeros_like(p) for p in own]
+    zeroed = scored_with(model, zeros, "ThesisCartPole-v0", episodes=1)
+    assert all(th.equal(a, b) for a, b in zip(own, model.policy.actor.parameters(), strict=True))
+    assert zeroed != scored_with(model, own, "ThesisCartPole-v0", episodes=1)
+    with pytest.raises(ValueError, match="rates"):
+        ActorAverages([0], [1.5])
