@@ -24,20 +24,22 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64], activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
-  # Tuned: study thesis__adhdp__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/adhdp__ThesisTrackingObstacle-v0.log),
-  # trial 18 of 24, tuning seed 100, values to 4 digits.
-  # Command: python -m benchmarks.tune --mode thesis --algos adhdp --tasks ThesisTrackingObstacle-v0 --trials 24
+  # Tuned: study thesis__adhdp__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis-sigma-schedule/adhdp__ThesisTrackingObstacle-v0.log),
+  # trial 23 of 48, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
+  # (the top trial on seed 100 alone: 9); python -m benchmarks.tune --validate 5 --validation-seeds 101 102 103 104 105 106 --mode thesis --folder thesis-sigma-schedule --pruner none --algos adhdp --tasks ThesisTrackingObstacle-v0
+  # Command: python -m benchmarks.tune --mode thesis --folder thesis-sigma-schedule --pruner none --algos adhdp --tasks ThesisTrackingObstacle-v0 --trials 48
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.8758
-  exploration_std: 0.3783
-  learning_rate: 0.002732
-  actor_learning_rate: 7.293e-05
-  reward_scale: 2.844
-  policy_kwargs: "dict(net_arch=[64])"
+  gamma: 0.8214
+  exploration_std: 0.2776
+  learning_rate: 0.003573
+  actor_learning_rate: 6.539e-05
+  reward_scale: 3.496
+  policy_kwargs: "dict(net_arch=[32], activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
   # Study thesis__adhdp__ThesisCartPole-v0 (benchmarks/studies/thesis/adhdp__ThesisCartPole-v0.log): its chosen trial of 25

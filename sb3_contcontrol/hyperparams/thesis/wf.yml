@@ -21,23 +21,23 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64], n_wires=9, smoothing=0.001568, relative_smoothing=False, activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
-  # Tuned: study thesis__wf__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/wf__ThesisTrackingObstacle-v0.log),
-  # trial 39 of 48, tuning seed 100, values to 4 digits.
+  # Tuned: study thesis__wf__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis-sigma-schedule/wf__ThesisTrackingObstacle-v0.log),
+  # trial 47 of 48, tuning seed 100, values to 4 digits.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
-  # (the top trial on seed 100 alone: 21); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos wf --tasks ThesisTrackingObstacle-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos wf --tasks ThesisTrackingObstacle-v0 --trials 48
+  # (the top trial on seed 100 alone: 1); python -m benchmarks.tune --validate 5 --validation-seeds 101 102 103 104 105 106 --mode thesis --folder thesis-sigma-schedule --pruner none --algos wf --tasks ThesisTrackingObstacle-v0
+  # Command: python -m benchmarks.tune --mode thesis --folder thesis-sigma-schedule --pruner none --algos wf --tasks ThesisTrackingObstacle-v0 --trials 48
   policy: MlpPolicy
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.8632
-  exploration_std: 0.3452
-  learning_rate: lin_0.01909
-  reward_scale: 0.2489
-  advantage_scaling: 0.3928
+  gamma: 0.8015
+  exploration_std: lin_1.052
+  learning_rate: lin_0.01469
+  reward_scale: 0.2208
+  advantage_scaling: 0.2659
   online_target_tau: null
-  policy_kwargs: "dict(net_arch=[64], n_wires=4, smoothing=0.1622, relative_smoothing=False, activation_fn=nn.ReLU)"
+  policy_kwargs: "dict(net_arch=[64], n_wires=5, smoothing=0.09057, relative_smoothing=False, activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
   # Tuned: study thesis__wf__ThesisCartPole-v0 (benchmarks/studies/thesis/wf__ThesisCartPole-v0.log),
