@@ -6,12 +6,14 @@ Thesis-mode CAI on the obstacle task ends chaotically: rounding a setting in its
 seed's final score by up to 0.39 a step, and a seed's greedy score moves by up to 1.2 between the
 evaluations at 90,000 and 100,000 steps (docs/cai.md; ``benchmarks/results/cai-obstacle-plateau.jsonl``).
 If that spread were plain SGD noise around a better policy, averaging the iterates (Polyak and Juditsky
-1992; stochastic weight averaging) would score better than the last one. Each run trains the method with its shipped thesis-mode entry (``--set``
-overrides it), keeps beside it, from each step in ``--from`` on, the uniform mean of the actor's
-parameters, and an exponential moving average for each rate in ``--ema``, and at the end scores the
-greedy policy (the 10 evaluation episodes of ``benchmarks.scoring``) with the last weights and with
-each average in their place. The critic and the training are untouched: an average only replaces the
-actor that is scored. A diagnosis, not a shipped option.
+1992; stochastic weight averaging) would score better than the last one.
+
+Each run trains the method with its shipped thesis-mode entry (``--set`` overrides it), keeps beside it,
+from each step in ``--from`` on, the uniform mean of the actor's parameters, and an exponential moving
+average for each rate in ``--ema``, and at the end scores the greedy policy (the 10 evaluation episodes
+of ``benchmarks.scoring``) with the last weights and with each average in their place. The critic and
+the training are untouched: an average only replaces the actor that is scored. A diagnosis, not a
+shipped option.
 
 Runs go one JSON line each to ``--out``; a run already there with the same settings is not run again.
 """
