@@ -19,7 +19,6 @@ Runs go one JSON line each to ``--out``; a run already there with the same setti
 """
 
 import argparse
-import json
 import os
 import time
 from collections.abc import Sequence
@@ -31,6 +30,7 @@ import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
 
 from benchmarks.learning import append, assignment, build_model, load, recorded_entry
+from benchmarks.learning import key as learning_key
 from benchmarks.obstacle import TASK as OBSTACLE
 from benchmarks.scoring import evaluate
 
@@ -120,16 +120,8 @@ def run(method: str, task: str, seed: int, steps: int, overrides: dict, starts: 
 
 
 def key(record: dict) -> tuple:
-    """A run's identity: redone when any of these differ."""
-    return (
-        record["method"],
-        record["task"],
-        record["seed"],
-        record["steps"],
-        json.dumps(record["settings"], sort_keys=True),
-        tuple(sorted(record["uniform"])),
-        tuple(sorted(record["ema"])),
-    )
+    """A run's identity: ``benchmarks.learning``'s, with the averages it scores."""
+    return (*learning_key(record), tuple(sorted(record["uniform"])), tuple(sorted(record["ema"])))
 
 
 def main() -> None:
@@ -161,6 +153,7 @@ def main() -> None:
                 "task": args.task,
                 "seed": seed,
                 "steps": args.steps,
+                "overrides": overrides,
                 "settings": recorded_entry(method, args.task, overrides),
                 "uniform": dict.fromkeys(names[0]),
                 "ema": dict.fromkeys(names[1]),
