@@ -21,11 +21,11 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
 
 ThesisTrackingObstacle-v0:
-  # Tuned: study thesis__ia-delayed__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/ia-delayed__ThesisTrackingObstacle-v0.log),
-  # trial 17 of 24, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
-  # (the top trial on seed 100 alone: 23); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos ia-delayed --tasks ThesisTrackingObstacle-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos ia-delayed --tasks ThesisTrackingObstacle-v0 --trials 24
+  # Tuned: study thesis__ia-delayed__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis-sigma-schedule/ia-delayed__ThesisTrackingObstacle-v0.log),
+  # trial 44 of 48, tuning seed 100, values to 4 digits.
+  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
+  # (the top trial on seed 100 alone: 45); python -m benchmarks.tune --validate 5 --validation-seeds 101 102 103 104 105 106 --mode thesis --folder thesis-sigma-schedule --pruner none --algos ia-delayed --tasks ThesisTrackingObstacle-v0
+  # Command: python -m benchmarks.tune --mode thesis --folder thesis-sigma-schedule --pruner none --algos ia-delayed --tasks ThesisTrackingObstacle-v0 --trials 48
   policy: MlpPolicy
   actor_rule: gradient
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
@@ -33,12 +33,12 @@ ThesisTrackingObstacle-v0:
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.9579
-  exploration_std: 0.3497
-  learning_rate: lin_0.0616
-  actor_learning_rate: lin_0.001173
-  reward_scale: 0.8398
-  policy_kwargs: "dict(net_arch=[128], interpolation_points=3, weight_function='exp')"
+  gamma: 0.9238
+  exploration_std: 0.2566
+  learning_rate: lin_0.07785
+  actor_learning_rate: lin_0.0009562
+  reward_scale: 1.016
+  policy_kwargs: "dict(net_arch=[128], interpolation_points=2, weight_function='exp', activation_fn=nn.Tanh)"
 
 ThesisCartPole-v0:
   # Study thesis__ia-delayed__ThesisCartPole-v0 (benchmarks/studies/thesis/ia-delayed__ThesisCartPole-v0.log): its chosen trial of 24
