@@ -26,23 +26,23 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64], activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
-  # Tuned: study thesis__adhdp-delayed__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/adhdp-delayed__ThesisTrackingObstacle-v0.log),
-  # trial 35 of 49, tuning seed 100, values to 4 digits.
+  # Tuned: study thesis__adhdp-delayed__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis-sigma-schedule/adhdp-delayed__ThesisTrackingObstacle-v0.log),
+  # trial 45 of 48, tuning seed 100, values to 4 digits.
   # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
-  # (the top trial on seed 100 alone: 31); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0 --trials 48
+  # (the top trial on seed 100 alone: 44); python -m benchmarks.tune --validate 5 --validation-seeds 101 102 103 104 105 106 --mode thesis --folder thesis-sigma-schedule --pruner none --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0
+  # Command: python -m benchmarks.tune --mode thesis --folder thesis-sigma-schedule --pruner none --algos adhdp-delayed --tasks ThesisTrackingObstacle-v0 --trials 48
   policy: MlpPolicy
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
   tau: null
   n_timesteps: 100000
-  gamma: 0.9525
-  exploration_std: 0.3806
-  learning_rate: lin_0.001561
-  actor_learning_rate: lin_0.0002909
-  reward_scale: 2.373
-  policy_kwargs: "dict(net_arch=[128], activation_fn=nn.ReLU)"
+  gamma: 0.8472
+  exploration_std: 0.2116
+  learning_rate: lin_0.00112
+  actor_learning_rate: lin_0.0009968
+  reward_scale: 0.8203
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
   # Tuned: study thesis__adhdp-delayed__ThesisCartPole-v0 (benchmarks/studies/thesis/adhdp-delayed__ThesisCartPole-v0.log),
