@@ -8,12 +8,18 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+# The process's umask, read once (setting it is the only way to read it): the written file gets the mode a
+# plain open() would give it, where mkstemp's temporary is private to its owner (0o600).
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
 
 def _write(path: Path, write: Callable[[str], None]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     os.close(handle)
     try:
+        os.chmod(temporary, 0o666 & ~_UMASK)
         write(temporary)
         os.replace(temporary, path)
     finally:

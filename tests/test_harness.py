@@ -402,3 +402,15 @@ def test_a_baselines_changed_n_steps_default_reaches_its_runs(monkeypatch):
     monkeypatch.setattr(configs, "frozen_defaults", lambda method: {"algorithm.n_steps": "1"})
     assert configs.reaching_defaults("DDPG", {"learning_rate": 1e-3}) == {"algorithm.n_steps": "3"}
     assert configs.reaching_defaults("DDPG", {"n_steps": 1}) == {}
+
+
+def test_atomic_writes_give_the_file_the_mode_a_plain_open_would(tmp_path):
+    """The temporary file is private to its owner (mkstemp's 0o600); the file left behind is not, and no
+    temporary file is left beside it."""
+    from benchmarks import atomic
+
+    path = tmp_path / "runs" / "run.json"
+    atomic.write_json(path, {"seed": 0})
+    assert json.loads(path.read_text()) == {"seed": 0}
+    assert path.stat().st_mode & 0o777 == 0o666 & ~atomic._UMASK
+    assert [p.name for p in path.parent.iterdir()] == ["run.json"]
