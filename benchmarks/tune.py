@@ -20,7 +20,7 @@ look worse than they end). ``--enqueue NAME=JSON ...`` queues the file's setting
 values in their place as the next trial of each study (then runs the studies as without it), for a
 point a probe found;
 ``--apply`` writes each study's chosen trial (validated, or else its best) into its shipped file,
-marked with the study (``apply_best``).
+marked with the study (``apply_best``); given with ``--validate``, it applies what that validation chose.
 """
 
 import argparse
@@ -472,7 +472,8 @@ def main() -> None:
                     )
                     shown = ", ".join(f"trial {number}: {mean:.3f}" for number, mean in means.items())
                     print(f"{args.mode} {algo} {task}: chose trial {chosen} ({shown})", flush=True)
-        return
+        if not args.apply:
+            return
     if args.apply:
         for task in args.tasks:
             for algo in args.algos:
