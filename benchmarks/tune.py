@@ -428,7 +428,7 @@ def _solved_share(records: list[dict], number: int | str, counted: set) -> float
     return float(np.mean([bool(r.get("solved")) for r in runs]))
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
     from benchmarks.learning import assignment
 
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -456,7 +456,7 @@ def main() -> None:
         metavar="NAME=JSON",
         help="queue the file's settings with these raw values first",
     )
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     if args.enqueue:
         values = dict(args.enqueue)
         for task in args.tasks:

@@ -1011,8 +1011,6 @@ def test_the_actor_averages_are_the_means_of_the_steps_they_cover():
 
 
 def test_tune_applies_what_its_validation_chose_when_given_both(tmp_path, monkeypatch):
-    import sys
-
     from benchmarks import tune
 
     monkeypatch.setattr(tune, "STUDIES", tmp_path / "studies")
@@ -1024,11 +1022,9 @@ def test_tune_applies_what_its_validation_chose_when_given_both(tmp_path, monkey
     monkeypatch.setattr(tune, "validate", lambda *args: calls.append(("validate", args[:3])) or (7, {7: -1.0}))
     monkeypatch.setattr(tune, "apply_best", lambda *args, **kw: calls.append(("apply", args, kw)) or "applied")
     monkeypatch.setattr(tune, "summary", lambda *args: "")
-    argv = ["tune", "--mode", "thesis", "--folder", "kept", "--algos", "cai", "--tasks", task, "--validate", "5"]
-    monkeypatch.setattr(sys, "argv", argv)
-    tune.main()
+    argv = ["--mode", "thesis", "--folder", "kept", "--algos", "cai", "--tasks", task, "--validate", "5"]
+    tune.main(argv)
     assert calls == [("validate", ("thesis", "cai", task))]  # --validate alone writes no file
     calls.clear()
-    monkeypatch.setattr(sys, "argv", [*argv, "--apply"])
-    tune.main()
+    tune.main([*argv, "--apply"])
     assert calls == [("validate", ("thesis", "cai", task)), ("apply", ("thesis", "cai", task), {"folder": "kept"})]
