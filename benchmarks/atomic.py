@@ -3,23 +3,30 @@ so a reader (or a harness started again after a kill) never sees half a file."""
 
 import json
 import os
-import tempfile
+import secrets
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-# The process's umask, read once (setting it is the only way to read it): the written file gets the mode a
-# plain open() would give it, where mkstemp's temporary is private to its owner (0o600).
-_UMASK = os.umask(0)
-os.umask(_UMASK)
+
+def _create_temporary(path: Path) -> str:
+    """A new, empty file beside ``path`` under a name no other writer holds. It is created with mode 0o666,
+    which the kernel narrows by the process's umask at that moment, so the file left behind gets the mode
+    a plain open() would give it (mkstemp's would be private to its owner, and reading the umask means
+    setting it, which races with other threads)."""
+    while True:
+        temporary = path.parent / f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp"
+        try:
+            os.close(os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+        except FileExistsError:
+            continue
+        return str(temporary)
 
 
 def _write(path: Path, write: Callable[[str], None]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(handle)
+    temporary = _create_temporary(path)
     try:
-        os.chmod(temporary, 0o666 & ~_UMASK)
         write(temporary)
         os.replace(temporary, path)
     finally:

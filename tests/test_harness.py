@@ -1,6 +1,7 @@
 """The benchmark harness: a tiny grid end to end, the report's numbers, resuming, Ray, bad configs."""
 
 import json
+import os
 import shutil
 
 import pytest
@@ -404,13 +405,20 @@ def test_a_baselines_changed_n_steps_default_reaches_its_runs(monkeypatch):
     assert configs.reaching_defaults("DDPG", {"n_steps": 1}) == {}
 
 
-def test_atomic_writes_give_the_file_the_mode_a_plain_open_would(tmp_path):
-    """The temporary file is private to its owner (mkstemp's 0o600); the file left behind is not, and no
-    temporary file is left beside it."""
+@pytest.mark.parametrize("umask", [0o022, 0o077])
+def test_atomic_writes_give_the_file_the_mode_a_plain_open_would(tmp_path, umask):
+    """The file left behind has the mode a plain open() gives under the umask of the moment (not a private
+    temporary's 0o600), and no temporary file is left beside it."""
     from benchmarks import atomic
 
     path = tmp_path / "runs" / "run.json"
-    atomic.write_json(path, {"seed": 0})
+    previous = os.umask(umask)
+    try:
+        atomic.write_json(path, {"seed": 0})
+        plain = tmp_path / "plain.json"
+        plain.write_text("{}")
+    finally:
+        os.umask(previous)
     assert json.loads(path.read_text()) == {"seed": 0}
-    assert path.stat().st_mode & 0o777 == 0o666 & ~atomic._UMASK
+    assert path.stat().st_mode & 0o777 == plain.stat().st_mode & 0o777 == 0o666 & ~umask
     assert [p.name for p in path.parent.iterdir()] == ["run.json"]
