@@ -26,6 +26,10 @@ limited by discovery, not by what its networks can represent.
 ``lin_<σ0>`` starts and follows ``power:K`` (σ0 p^K, p the remaining share of the run: K = 1 is the
 file's linear decay), ``fraction:F`` (linear, reaching 0 when a share F of the run is done, then 0)
 or ``floor:X`` (linear from σ0 to X at the run's end). The update rules are untouched.
+
+``--actor-delay F`` asks whether the actor should wait for the critic: the actor's learning rate β is 0 for
+the first share F of the run (the critic learns from the start, and the exploration is around the untrained
+actor's output), then the entry's β. It is a hard form of the thesis's delayed actor updates (3.4.2).
 """
 
 import argparse
@@ -171,6 +175,28 @@ def reshape_sigma(model: Any, kind: str, value: float) -> None:
     model.exploration_std_schedule = FloatSchedule(model.exploration_std)
 
 
+def actor_delay(text: str) -> float:
+    """``--actor-delay``'s share of the run, in [0, 1) (argparse names the option when it is not one)."""
+    try:
+        share = float(text)
+    except ValueError:
+        share = float("nan")
+    if not 0 <= share < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a share of the run: expected a number in [0, 1)")
+    return share
+
+
+def delay_actor(model: Any, share: float) -> None:
+    """Hold ``model``'s actor still for the first ``share`` of the run: β is 0 there, the entry's β after."""
+    rate = model.actor_lr_schedule
+
+    def delayed(progress: float) -> float:
+        return 0.0 if 1.0 - progress < share else rate(progress)
+
+    model.actor_learning_rate = delayed
+    model.actor_lr_schedule = FloatSchedule(delayed)
+
+
 def row(name: str, result: dict[str, float]) -> str:
     return (
         f"| {name} | {result['score']:.3f} | {100 * result['behind_share']:.0f}% | {result['behind_distance']:.2f} "
@@ -185,6 +211,9 @@ def main() -> None:
     parser.add_argument("--trace", action="store_true", help="also print each policy's steps behind the wall")
     parser.add_argument(
         "--sigma-shape", type=sigma_shape, help="σ's decay from the entry's lin_<σ0>: power:K, fraction:F or floor:X"
+    )
+    parser.add_argument(
+        "--actor-delay", type=actor_delay, default=0.0, help="share of the run in [0, 1) with the actor's rate at 0"
     )
     args = parser.parse_args()
 
@@ -213,10 +242,15 @@ def main() -> None:
                     reshape_sigma(model, *args.sigma_shape)
                 except ValueError as error:
                     parser.error(f"{method}: {error}")
+            if args.actor_delay > 0:
+                if getattr(model, "actor", None) is None or not hasattr(model, "actor_lr_schedule"):
+                    parser.error(f"--actor-delay: {method} has no actor of its own with a learning rate")
+                delay_actor(model, args.actor_delay)
             model.learn(args.steps)
             taught = f", taught in {100 * args.teacher:.0f}% of the episodes" if args.teacher > 0 else ""
             shaped = f", σ {':'.join(map(str, args.sigma_shape))}" if args.sigma_shape else ""
-            name = f"{method} {mode}, seed {seed}{taught}{shaped}"
+            delayed = f", actor still for {100 * args.actor_delay:.0f}% of the run" if args.actor_delay > 0 else ""
+            name = f"{method} {mode}, seed {seed}{taught}{shaped}{delayed}"
             print(row(name, anatomy(model)), flush=True)
             if args.trace:
                 traces.append((name, behind_the_wall(model)))

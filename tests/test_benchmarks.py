@@ -1028,3 +1028,29 @@ def test_tune_applies_what_its_validation_chose_when_given_both(tmp_path, monkey
     calls.clear()
     tune.main([*argv, "--apply"])
     assert calls == [("validate", ("thesis", "cai", task)), ("apply", ("thesis", "cai", task), {"folder": "kept"})]
+
+
+def test_a_delayed_actor_stays_still_until_its_share_of_the_run_is_done():
+    """``benchmarks.obstacle --actor-delay``: β is 0 for the first share of the run (the actor's weights do not
+    move while the critic's do), the entry's β after (the actor moves)."""
+    import argparse
+
+    import torch as th
+
+    from benchmarks.obstacle import TASK, actor_delay, delay_actor
+    from sb3_contcontrol import CAI
+
+    model = CAI("MlpPolicy", TASK, online=True, learning_starts=0, exploration_std=0.5, learning_rate=0.01, seed=0)
+    delay_actor(model, 0.5)
+    assert model.actor_lr_schedule(1.0) == 0.0 and model.actor_lr_schedule(0.51) == 0.0
+    assert model.actor_lr_schedule(0.5) == model.actor_lr_schedule(0.49) == 0.01  # from the half on
+    actor, critic = ([p.detach().clone() for p in net.parameters()] for net in (model.actor, model.critic))
+    model.learn(200)  # the first half
+    assert all(th.equal(a, b) for a, b in zip(actor, model.actor.parameters(), strict=True))
+    assert not all(th.equal(a, b) for a, b in zip(critic, model.critic.parameters(), strict=True))
+    model.learn(200, reset_num_timesteps=False)  # the run now counts 400 steps: this is its second half
+    assert not all(th.equal(a, b) for a, b in zip(actor, model.actor.parameters(), strict=True))
+    assert actor_delay("0.35") == 0.35
+    for bad in ("1", "-0.1", "half"):
+        with pytest.raises(argparse.ArgumentTypeError, match=r"\[0, 1\)"):
+            actor_delay(bad)
