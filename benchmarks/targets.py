@@ -3,6 +3,7 @@
     python -m benchmarks.targets                       # the table, from the runs on file
     python -m benchmarks.targets --missing             # the benchmarks.learning commands still to run
     python -m benchmarks.targets --methods CAI CAI-var # the rows of some variants (the docs' pages)
+    python -m benchmarks.targets --matrix              # a variant a row, a task a column (the README)
 
 Reads ``benchmarks/results/tuned-thesis-mode.jsonl`` (written by ``python -m benchmarks.learning
 --methods M --tasks T --seeds 10 --steps 100000 --out ...``) and keeps, for every variant and
@@ -99,11 +100,23 @@ def verdict(method: str, task: str, runs: list[dict], refs: dict[str, float]) ->
     return score, f"{bad}/{len(runs)}", solved, status
 
 
+def matrix_cell(task: str, runs: list[dict], verdict_row: tuple[str, str, str, str]) -> str:
+    """One task's figures for one variant, in a cell: the mean final score (and the solved seeds on the cart
+    pole), the seeds worse than random when there are any, and the verdict."""
+    _, bad, solved, status = verdict_row
+    finished = [r["final_score"] for r in runs if not r.get("failed")]
+    mean = float(np.mean(finished)) if finished else float("nan")
+    figure = f"{solved} solved, mean {mean:.0f} steps" if task in CART_POLE_TASKS else f"{mean:.3f} a step"
+    worse = "" if bad.startswith("0/") else f", {bad} worse than random"
+    return f"{figure}{worse}: {status}"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", type=Path, default=RUNS)
     parser.add_argument("--missing", action="store_true", help="print the commands for the runs not on file")
     parser.add_argument("--methods", nargs="+", default=list(THESIS_METHODS), choices=list(THESIS_METHODS))
+    parser.add_argument("--matrix", action="store_true", help="a variant a row and a task a column")
     args = parser.parse_args()
     records = load(args.runs)
     if args.missing:
@@ -116,6 +129,16 @@ def main() -> None:
                     )
         return
     refs = references()
+    if args.matrix:
+        print("| variant | " + " | ".join(THESIS_TASKS) + " |")
+        print("| --- |" + " --- |" * len(THESIS_TASKS))
+        for method in args.methods:
+            cells = []
+            for task in THESIS_TASKS:
+                runs = shipped_runs(records, method, task)
+                cells.append(matrix_cell(task, runs, verdict(method, task, runs, refs[task])) if runs else "not run")
+            print(f"| {method} | " + " | ".join(cells) + " |")
+        return
     print("| task | variant | final score, mean ± std | worse than random (or diverged) | solved | targets |")
     print("| --- | --- | --- | --- | --- | --- |")
     for task in THESIS_TASKS:

@@ -513,6 +513,10 @@ def test_targets_count_only_the_shipped_settings_and_judge_each_task():
     assert targets.verdict("CAI", "ThesisTracking-v0", tracking, {"random": -4.9})[3] == "not met"
     assert targets.verdict("CAI-var", "ThesisTracking-v0", tracking, {"random": -4.9})[3] == "met"
     assert targets._same_value("lin_0.006670") == targets._same_value("lin_0.00667")
+    # --matrix's cells (the README's table): the mean, the solved seeds, the seeds worse than random, the verdict
+    cell = targets.matrix_cell(task, found, targets.verdict("IA", task, found, refs))
+    assert cell == "8/10 solved, mean 803 steps, 2/10 worse than random: not met"
+    assert targets.matrix_cell("ThesisTracking-v0", tracking, ("", "0/10", "", "met")) == "-0.300 a step: met"
 
 
 def test_defaults_plans_each_candidate_apart_and_tables_only_the_defaults():
