@@ -47,7 +47,7 @@ def linear(**changes: object) -> dict:
 RUNGS = (
     Rung("DDPG", "SB3's DDPG, baselines/ddpg.yml: ReLU [64, 64], tanh actor output, N(0, 0.1²) noise", "DDPG", {}),
     Rung("A", "ADHDP with DDPG's networks: ReLU hidden, tanh actor output", "ADHDP", {"policy_kwargs": RELU_TANH}),
-    Rung("B", "A, with tanh hidden units (replay/adhdp.yml as shipped)", "ADHDP", {"policy_kwargs": TANH_TANH}),
+    Rung("B", "A, with tanh hidden units (replay/adhdp.yml then; ReLU since)", "ADHDP", {"policy_kwargs": TANH_TANH}),
     Rung(
         "B-256",
         "B, with 256 + 256 hidden units",
