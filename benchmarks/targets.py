@@ -4,6 +4,7 @@
     python -m benchmarks.targets --missing             # the benchmarks.learning commands still to run
     python -m benchmarks.targets --methods CAI CAI-var # the rows of some variants (the docs' pages)
     python -m benchmarks.targets --matrix              # a variant a row, a task a column (the README)
+    python -m benchmarks.targets --value-scales        # each shipped thesis-mode entry's value scale (the README)
 
 Reads ``benchmarks/results/tuned-thesis-mode.jsonl`` (written by ``python -m benchmarks.learning
 --methods M --tasks T --seeds 10 --steps 100000 --out ...``) and keeps, for every variant and
@@ -111,13 +112,40 @@ def matrix_cell(task: str, runs: list[dict], verdict_row: tuple[str, str, str, s
     return f"{figure}{worse}: {status}"
 
 
-def main() -> None:
+def value_scales() -> list[str]:
+    """The value scale of each variant's shipped thesis-mode entry for each thesis task, as a table: its
+    ``reward_scale`` (1 when the entry sets none), its ``normalize`` (VecNormalize) if any, and the
+    cart pole's reward when the entry chooses one (``env_kwargs``' ``reward_mode``)."""
+    from benchmarks.configs import config_path
+    from sb3_contcontrol.zoo.config import load_yaml
+
+    lines = ["| variant | " + " | ".join(THESIS_TASKS) + " |", "| --- |" + " --- |" * len(THESIS_TASKS)]
+    for method in THESIS_METHODS:
+        entries = load_yaml(config_path(method, "thesis"))
+        cells = []
+        for task in THESIS_TASKS:
+            entry = entries[task]
+            cell = f"{float(entry.get('reward_scale') or 1.0):g}"
+            if entry.get("normalize"):
+                cell += f", normalize {entry['normalize']}"
+            if (entry.get("env_kwargs") or {}).get("reward_mode"):
+                cell += f", {entry['env_kwargs']['reward_mode']} reward"
+            cells.append(cell)
+        lines.append(f"| {method} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", type=Path, default=RUNS)
     parser.add_argument("--missing", action="store_true", help="print the commands for the runs not on file")
     parser.add_argument("--methods", nargs="+", default=list(THESIS_METHODS), choices=list(THESIS_METHODS))
     parser.add_argument("--matrix", action="store_true", help="a variant a row and a task a column")
-    args = parser.parse_args()
+    parser.add_argument("--value-scales", action="store_true", help="the shipped thesis-mode entries' value scales")
+    args = parser.parse_args(argv)
+    if args.value_scales:
+        print("\n".join(value_scales()))
+        return
     records = load(args.runs)
     if args.missing:
         for task in THESIS_TASKS:
