@@ -20,6 +20,7 @@ same 10 evaluation episodes) or diverged, the solved seeds on the cart pole, and
 """
 
 import argparse
+import functools
 import json
 from pathlib import Path
 from typing import Any
@@ -35,9 +36,11 @@ SEEDS = range(10)
 STEPS = 100_000
 
 
+@functools.cache
 def references() -> dict[str, dict[str, float]]:
     """Each task's reference controllers, scored on the evaluation episodes the runs are scored on;
-    on the obstacle task also detour pursuit, which knows the wall (a scale for the targets, not one)."""
+    on the obstacle task also detour pursuit, which knows the wall (a scale for the targets, not one).
+    Scored once a process (the controllers and the episodes are fixed)."""
     import gymnasium as gym
 
     from sb3_contcontrol.envs import DetourPursuitPolicy
