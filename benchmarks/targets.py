@@ -104,6 +104,10 @@ def verdict(method: str, task: str, runs: list[dict], refs: dict[str, float]) ->
     return score, f"{bad}/{len(runs)}", solved, status
 
 
+# The head of the tables with a variant a row and a thesis task a column (--matrix, --value-scales).
+VARIANT_BY_TASK = ["| variant | " + " | ".join(THESIS_TASKS) + " |", "| --- |" + " --- |" * len(THESIS_TASKS)]
+
+
 def matrix_cell(task: str, runs: list[dict], verdict_row: tuple[str, str, str, str]) -> str:
     """One task's figures for one variant, in a cell: the mean final score (and the solved seeds on the cart
     pole), the seeds worse than random when there are any, and the verdict."""
@@ -122,7 +126,7 @@ def value_scales() -> list[str]:
     from benchmarks.configs import config_path
     from sb3_contcontrol.zoo.config import load_yaml
 
-    lines = ["| variant | " + " | ".join(THESIS_TASKS) + " |", "| --- |" + " --- |" * len(THESIS_TASKS)]
+    lines = list(VARIANT_BY_TASK)
     for method in THESIS_METHODS:
         entries = load_yaml(config_path(method, "thesis"))
         cells = []
@@ -161,8 +165,7 @@ def main(argv: list[str] | None = None) -> None:
         return
     refs = references()
     if args.matrix:
-        print("| variant | " + " | ".join(THESIS_TASKS) + " |")
-        print("| --- |" + " --- |" * len(THESIS_TASKS))
+        print("\n".join(VARIANT_BY_TASK))
         for method in args.methods:
             cells = []
             for task in THESIS_TASKS:
