@@ -98,6 +98,39 @@ def test_train_writes_the_zoo_log_folder_from_the_shipped_file(in_tmp):
     assert videos and videos[0].stat().st_size > 1000
 
 
+@pytest.mark.parametrize("script", ["train", "enjoy"])
+def test_the_zoo_trains_and_enjoys_with_one_torch_thread_unless_told(in_tmp, monkeypatch, script):
+    # rl-zoo3 leaves torch at one thread per core unless --num-threads is given; on the CPU the front
+    # gives one, as the harness does, and a thread count the user passes is kept.
+    seen = []
+    zoo("train", "--algo", "cai", "--env", "ThesisCartPole-v0", "-n", 100, "--eval-freq", -1)
+    monkeypatch.setattr(th, "set_num_threads", lambda n: seen.append(n))
+    monkeypatch.setattr(th.cuda, "is_available", lambda: False)
+    zoo(
+        script,
+        "--algo",
+        "cai",
+        "--env",
+        "ThesisCartPole-v0",
+        "-n",
+        100,
+        *(["--eval-freq", -1] if script == "train" else ["--no-render"]),
+    )
+    zoo(
+        script,
+        "--algo",
+        "cai",
+        "--env",
+        "ThesisCartPole-v0",
+        "-n",
+        100,
+        "--num-threads",
+        2,
+        *(["--eval-freq", -1] if script == "train" else ["--no-render"]),
+    )
+    assert seen == [1, 2]
+
+
 def test_mode_replay_and_params_select_what_is_trained(in_tmp):
     zoo("train", "--algo", "adhdp", "--env", "ThesisTracking-v0", "--mode", "replay", "-n", 300, "--eval-freq", -1,
         "-params", "learning_starts:100", "actor_update_probability:'delayed'",

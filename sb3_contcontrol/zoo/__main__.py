@@ -10,7 +10,10 @@ Every option of the zoo's scripts works as documented by rl-zoo3. This front add
 - the file's ``env_kwargs`` also shape the evaluation env (the zoo applies them only when they
   come from the command line), so evaluations and Optuna score the task that is trained;
 - ``enjoy`` and ``record_video`` look in ``logs/`` (where ``train`` writes) unless ``-f`` says
-  otherwise, instead of the zoo's ``rl-trained-agents/`` and the Hugging Face hub.
+  otherwise, instead of the zoo's ``rl-trained-agents/`` and the Hugging Face hub;
+- ``train`` and ``enjoy`` give torch one thread on the CPU unless ``--num-threads`` is passed (the
+  zoo leaves torch's default, one thread per core, which for these small networks is slower, and
+  much slower when several runs share the cores), as the benchmark harness does.
 """
 
 import argparse
@@ -45,8 +48,20 @@ def _front_parser() -> argparse.ArgumentParser:
     parser.add_argument("--trial-id", default=None)
     parser.add_argument("--storage", default=None)
     parser.add_argument("--study-name", default=None)
+    parser.add_argument("--device", default="auto")
     parser.add_argument("-h", "--help", action="store_true")
     return parser
+
+
+def one_thread_on_cpu(argv: list[str]) -> list[str]:
+    """``argv`` with ``--num-threads 1`` added when the run is on the CPU and the user gave no thread count."""
+    if "--num-threads" in argv:
+        return argv
+    device = _front_parser().parse_known_args(argv)[0].device
+    import torch as th
+
+    on_cpu = device == "cpu" or (device == "auto" and not th.cuda.is_available())
+    return [*argv, "--num-threads", "1"] if on_cpu else argv
 
 
 def _check_algo(algo: str) -> None:
@@ -132,7 +147,7 @@ def train(argv: list[str]) -> None:
                 _fail(str(error))
     from rl_zoo3.train import train as zoo_train
 
-    sys.argv = ["python -m sb3_contcontrol.zoo train", *zoo_argv]
+    sys.argv = ["python -m sb3_contcontrol.zoo train", *one_thread_on_cpu(zoo_argv)]
     zoo_train()
 
 
@@ -145,12 +160,13 @@ def _replay_script(name: str, argv: list[str]) -> None:
         # The zoo looks in rl-trained-agents/ (and then on the Hugging Face hub) by default; the
         # thesis's methods have no agents there, and `train` writes to logs/.
         argv = [*argv, "-f", "logs"]
-    sys.argv = [f"python -m sb3_contcontrol.zoo {name}", *argv]
     if name == "enjoy":
         from rl_zoo3.enjoy import enjoy as zoo_enjoy
 
+        sys.argv = [f"python -m sb3_contcontrol.zoo {name}", *one_thread_on_cpu(argv)]
         zoo_enjoy()
     else:
+        sys.argv = [f"python -m sb3_contcontrol.zoo {name}", *argv]
         runpy.run_module("rl_zoo3.record_video", run_name="__main__")  # a script without a main function
 
 
