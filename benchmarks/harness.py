@@ -13,12 +13,13 @@ model once, before any run starts.
 
 Each run is one process at a time (``--jobs`` at once, the number of cores by default; torch
 uses one thread per run), evaluated greedily every tenth (fifth in ``quick``) of its budget on
-separate episodes, and written atomically to ``RESULTS/runs/TASK/NAME.json`` when it ends; it
-logs to TensorBoard under ``RESULTS/tensorboard``. Running the same command again skips the
-runs already written, so a killed harness loses only the runs in flight. A run that diverges
-(a NaN action or parameter) is written as failed with its reason, and the others go on. At the
-end the report is written (``RESULTS/report.md``; ``python -m benchmarks.report RESULTS`` makes it
-again from the saved runs).
+separate episodes, and recorded in ``RESULTS/runs.jsonl`` (``benchmarks.records``: one line a run,
+the file rewritten atomically) when it ends; it logs to TensorBoard under ``RESULTS/tensorboard``
+(not kept in the repository: the same command in another folder makes a run's logs again, bit for
+bit). Running the same command again skips the runs already recorded, so a killed harness loses
+only the runs in flight. A run that diverges (a NaN action or parameter) is recorded as failed with
+its reason, and the others go on. At the end the report is written (``RESULTS/report.md``;
+``python -m benchmarks.report RESULTS`` makes it again from the recorded runs).
 """
 
 import argparse
@@ -35,6 +36,7 @@ import numpy as np
 
 from benchmarks.atomic import write_json
 from benchmarks.configs import TASKS, ConfigError, RunSpec, build_grid, config_path, zoo_algo
+from benchmarks.records import by_id, load_runs, save_run
 
 # ---- building a model from a run's hyperparameters ----------------------------------------
 
@@ -87,7 +89,7 @@ def _divergence_check() -> Any:
     return DivergenceCheck()
 
 
-def execute_run(spec: RunSpec, results: str, session: str) -> dict[str, Any]:
+def execute_run(spec: RunSpec, results: str, sitting: str) -> dict[str, Any]:
     """Train and score one run; returns its record. Runs in a worker process (or a Ray task)."""
     import torch as th
     from stable_baselines3.common.callbacks import CallbackList
@@ -108,7 +110,7 @@ def execute_run(spec: RunSpec, results: str, session: str) -> dict[str, Any]:
         "steps": spec.steps,
         "config_file": spec.config_file,
         "hyperparams": json.loads(json.dumps(spec.hyperparams, default=str)),
-        "session": session,
+        "sitting": sitting,
         "failed": None,
     }
     start = time.perf_counter()
@@ -147,19 +149,9 @@ def execute_run(spec: RunSpec, results: str, session: str) -> dict[str, Any]:
 # ---- the grid ----------------------------------------------------------------------------
 
 
-def run_path(results: Path, spec: RunSpec) -> Path:
-    return results / "runs" / f"{spec.run_id}.json"
-
-
-def finished(results: Path, spec: RunSpec) -> bool:
-    """Whether the run is already written, with the same configuration."""
-    path = run_path(results, spec)
-    if not path.exists():
-        return False
-    try:
-        return json.loads(path.read_text()).get("fingerprint") == spec.fingerprint()
-    except (json.JSONDecodeError, OSError):
-        return False
+def finished(runs: dict[str, dict[str, Any]], spec: RunSpec) -> bool:
+    """Whether the run is already recorded (``runs``: the folder's records by run id), with the same configuration."""
+    return runs.get(spec.run_id, {}).get("fingerprint") == spec.fingerprint()
 
 
 def write_references(results: Path, tasks: Iterable[str], episodes: int = 10) -> None:
@@ -194,14 +186,7 @@ def check_machine_speed(results: Path, max_slowdown: float | None) -> None:
         return
     if not max_slowdown >= 1:
         raise ConfigError(f"max_slowdown={max_slowdown!r}: expected a ratio >= 1, or 0 for no check")
-    saved = []
-    for path in sorted((results / "runs").rglob("*.json")):
-        try:
-            probe = run_probe(json.loads(path.read_text()))
-        except (json.JSONDecodeError, OSError):
-            continue
-        if probe is not None:
-            saved.append(probe)
+    saved = [probe for probe in map(run_probe, load_runs(results)) if probe is not None]
     if not saved:
         return
     reference, now = float(np.median(saved)), min(speed_probe(), speed_probe())
@@ -214,13 +199,13 @@ def check_machine_speed(results: Path, max_slowdown: float | None) -> None:
         )
 
 
-def _local(todo: list[RunSpec], results: Path, session: str, jobs: int, done: Callable[[dict], None]) -> None:
+def _local(todo: list[RunSpec], results: Path, sitting: str, jobs: int, done: Callable[[dict], None]) -> None:
     if jobs == 1:
         for spec in todo:
-            done(execute_run(spec, str(results), session))
+            done(execute_run(spec, str(results), sitting))
         return
     with ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = [pool.submit(execute_run, spec, str(results), session) for spec in todo]
+        futures = [pool.submit(execute_run, spec, str(results), sitting) for spec in todo]
         try:
             for future in as_completed(futures):
                 done(future.result())
@@ -230,7 +215,7 @@ def _local(todo: list[RunSpec], results: Path, session: str, jobs: int, done: Ca
             raise
 
 
-def _ray(todo: list[RunSpec], results: Path, session: str, jobs: int, address: str | None, done: Callable) -> None:
+def _ray(todo: list[RunSpec], results: Path, sitting: str, jobs: int, address: str | None, done: Callable) -> None:
     try:
         import ray
     except ImportError as error:
@@ -249,7 +234,7 @@ def _ray(todo: list[RunSpec], results: Path, session: str, jobs: int, address: s
         )
     remote = ray.remote(num_cpus=1, max_retries=0)(execute_run)
     try:
-        pending = [remote.remote(spec, str(results), session) for spec in todo]
+        pending = [remote.remote(spec, str(results), sitting) for spec in todo]
         while pending:
             ready, pending = ray.wait(pending, num_returns=1)
             done(ray.get(ready[0]))
@@ -274,25 +259,26 @@ def run_grid(
     if backend not in ("local", "ray"):
         raise ConfigError(f"backend={backend!r}: expected 'local' or 'ray'")
     jobs = jobs or os.cpu_count() or 1
-    todo = [spec for spec in specs if not finished(results, spec)]
+    recorded = by_id(results)
+    todo = [spec for spec in specs if not finished(recorded, spec)]
     if todo:
         check_machine_speed(results, max_slowdown)
     validate(todo)
     write_references(results, sorted({spec.task for spec in specs}))
-    session = f"{time.strftime('%Y%m%dT%H%M%S')}-{uuid.uuid4().hex[:6]}"
+    sitting = f"{time.strftime('%Y%m%dT%H%M%S')}-{uuid.uuid4().hex[:6]}"
     bar = tqdm(total=len(specs), initial=len(specs) - len(todo), unit="run", disable=not progress, smoothing=0.1)
 
     def done(record: dict) -> None:
-        write_json(results / "runs" / f"{record['run_id']}.json", record)
+        save_run(results, record)
         bar.update(1)
         if record["failed"]:
             bar.write(f"{record['run_id']}: failed: {record['failed']}")
 
     try:
         if backend == "ray":
-            _ray(todo, results, session, jobs, address, done)
+            _ray(todo, results, sitting, jobs, address, done)
         else:
-            _local(todo, results, session, jobs, done)
+            _local(todo, results, sitting, jobs, done)
     finally:
         bar.close()
     return todo

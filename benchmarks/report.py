@@ -46,15 +46,11 @@ from benchmarks import figures as draw
 from benchmarks import statistics
 from benchmarks.atomic import write_text
 from benchmarks.configs import TASKS
+from benchmarks.records import load_runs, runs_file
 
 # The methods the thesis names as CAI's rivals, and its two variants with a remedy.
 RIVALS = ("WF", "ADHDP", "IA")
 DELAYED = (("ADHDP-delayed", "ADHDP"), ("IA-delayed", "IA"))
-
-
-def load_runs(results: Path) -> list[dict[str, Any]]:
-    """Every saved run under ``results/runs`` (temporary files of runs in flight are skipped)."""
-    return [json.loads(path.read_text()) for path in sorted((results / "runs").rglob("*.json"))]
 
 
 def curve_area(curve: list[list[float]]) -> float:
@@ -540,12 +536,12 @@ def build_report(results: Path, figures: bool = True) -> str:
     by_task: dict[str, list[dict]] = defaultdict(list)
     for run in runs:
         by_task[run["task"]].append(run)
-    sessions = sorted({run["session"] for run in runs})
+    sittings = sorted({run["sitting"] for run in runs})
     failed = sum(bool(run["failed"]) for run in runs)
     lines = [
         "# Benchmark report",
         "",
-        f"{len(runs)} runs ({failed} diverged) on {len(by_task)} tasks, from {len(sessions)} harness session(s); "
+        f"{len(runs)} runs ({failed} diverged) on {len(by_task)} tasks, from {len(sittings)} harness sitting(s); "
         "made by `python -m benchmarks.report` from the saved runs. Scores are the greedy policy's on separate "
         "evaluation episodes (seeds 10000 and up).",
         "",
@@ -578,8 +574,8 @@ def main() -> None:
     parser.add_argument("results", type=Path, help="a results folder written by benchmarks.harness")
     parser.add_argument("--no-figures", action="store_true")
     args = parser.parse_args()
-    if not (args.results / "runs").is_dir():
-        parser.exit(2, f"error: {args.results}/runs does not exist: run benchmarks.harness first\n")
+    if not (runs_file(args.results).exists() or (args.results / "runs").is_dir()):
+        parser.exit(2, f"error: {runs_file(args.results)} does not exist: run benchmarks.harness first\n")
     print(write_report(args.results, figures=not args.no_figures))
 
 

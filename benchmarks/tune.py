@@ -6,7 +6,7 @@ Each study is ``python -m sb3_contcontrol.zoo train --algo ALGO --env TASK -opti
 flags below, on the tuning seed 100 (the evaluation seeds are 0-9), its journal kept in
 ``benchmarks/studies/MODE/ALGO__TASK.log`` (the zoo stores the command in the study's user
 attributes). ``--max-total-trials`` counts the trials already in the journal, so the same
-command started again continues a study where it stopped, in this session or a later one; a
+command started again continues a study where it stopped, now or in a later sitting; a
 trial that a killed study left running is marked failed first (and does not count). The shipped
 file's settings are queued as the study's next trial once (``warm_start``), so the best trial is
 at least as good on the tuning seed as what it would replace.

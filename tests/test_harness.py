@@ -6,7 +6,7 @@ import shutil
 
 import pytest
 
-from benchmarks import configs, harness, report
+from benchmarks import configs, harness, records, report
 from benchmarks.configs import ConfigError, build_grid
 
 TINY = {"suite_name": "quick", "seeds": 2, "methods": ["CAI", "DDPG"], "tasks": ["ThesisTracking-v0"], "steps": 300}
@@ -17,14 +17,18 @@ def test_tiny_grid_end_to_end(tmp_path):
     assert [spec.label for spec in specs] == ["CAI gaussian thesis"] * 2 + ["DDPG"] * 2
     harness.run_grid(specs, tmp_path, jobs=2, progress=False)
 
-    runs = sorted(p.relative_to(tmp_path).as_posix() for p in (tmp_path / "runs").rglob("*.json"))
-    assert runs == [
-        "runs/ThesisTracking-v0/CAI__gaussian__thesis__seed0.json",
-        "runs/ThesisTracking-v0/CAI__gaussian__thesis__seed1.json",
-        "runs/ThesisTracking-v0/DDPG__seed0.json",
-        "runs/ThesisTracking-v0/DDPG__seed1.json",
+    runs = records.load_runs(tmp_path)
+    assert [run["run_id"] for run in runs] == [
+        "ThesisTracking-v0/CAI__gaussian__thesis__seed0",
+        "ThesisTracking-v0/CAI__gaussian__thesis__seed1",
+        "ThesisTracking-v0/DDPG__seed0",
+        "ThesisTracking-v0/DDPG__seed1",
     ]
-    record = json.loads((tmp_path / runs[0]).read_text())
+    assert sorted(p.name for p in tmp_path.iterdir() if p.is_file() and not p.name.startswith(".")) == [
+        "references.json",
+        "runs.jsonl",
+    ]
+    record = runs[0]
     assert record["failed"] is None and record["steps"] == 300 and len(record["curve"]) == 5
     assert record["steps_per_second"] > 0 and record["train_seconds"] <= record["seconds"]
     assert [len(point) for point in record["curve"]] == [3] * 5  # steps, score, training CPU-seconds
@@ -51,7 +55,7 @@ def saved_run(label, seed, final, curve, task="ThesisCartPole-v0", failed=None, 
         "task": task,
         "seed": seed,
         "steps": 20,
-        "session": "s1",
+        "sitting": "s1",
         "failed": failed,
         "final_score": final,
         "final_scores": [] if failed else [final],
@@ -63,9 +67,7 @@ def saved_run(label, seed, final, curve, task="ThesisCartPole-v0", failed=None, 
 
 def write_runs(folder, runs):
     for run in runs:
-        path = folder / "runs" / f"{run['run_id']}.json"
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(run))
+        records.save_run(folder, run)
 
 
 def test_report_numbers_from_fixed_runs(tmp_path):
@@ -155,35 +157,35 @@ def test_interrupted_grid_resumes_without_redoing_finished_runs(tmp_path, monkey
     real = harness.execute_run
     calls = []
 
-    def interrupted(spec, results, session):
+    def interrupted(spec, results, sitting):
         calls.append(spec.run_id)
         if len(calls) == 2:
             raise KeyboardInterrupt  # the harness is killed during the second run
-        return real(spec, results, session)
+        return real(spec, results, sitting)
 
     monkeypatch.setattr(harness, "execute_run", interrupted)
     with pytest.raises(KeyboardInterrupt):
         harness.run_grid(specs, tmp_path, jobs=1, progress=False)
-    written = sorted((tmp_path / "runs").rglob("*"))
-    assert [p.name for p in written if p.is_file()] == ["CAI__gaussian__thesis__seed0.json"]  # no partial files
-    first = (tmp_path / "runs" / "ThesisTracking-v0" / "CAI__gaussian__thesis__seed0.json").read_text()
+    assert [run["seed"] for run in records.load_runs(tmp_path)] == [0]
+    assert not list(tmp_path.glob("*.tmp")) and not list(tmp_path.glob(".*.tmp"))  # no partial files
+    first = records.load_runs(tmp_path)[0]
 
     calls.clear()
     monkeypatch.setattr(
-        harness, "execute_run", lambda spec, results, session: calls.append(spec.run_id) or real(spec, results, session)
+        harness, "execute_run", lambda spec, results, sitting: calls.append(spec.run_id) or real(spec, results, sitting)
     )
     ran = harness.run_grid(specs, tmp_path, jobs=1, progress=False)
     assert [spec.seed for spec in ran] == [1, 2] and len(calls) == 2
-    assert (tmp_path / "runs" / "ThesisTracking-v0" / "CAI__gaussian__thesis__seed0.json").read_text() == first
+    assert records.load_runs(tmp_path)[0] == first
     assert harness.run_grid(specs, tmp_path, jobs=1, progress=False) == []
 
 
 def test_a_changed_configuration_is_run_again(tmp_path):
     (spec,) = build_grid(**{**TINY, "methods": ["CAI"], "seeds": 1, "steps": 200})
     harness.run_grid([spec], tmp_path, jobs=1, progress=False)
-    assert harness.finished(tmp_path, spec)
+    assert harness.finished(records.by_id(tmp_path), spec)
     (longer,) = build_grid(**{**TINY, "methods": ["CAI"], "seeds": 1, "steps": 250})
-    assert not harness.finished(tmp_path, longer)
+    assert not harness.finished(records.by_id(tmp_path), longer)
 
 
 @pytest.mark.parametrize(
@@ -199,13 +201,13 @@ def test_a_changed_constructor_default_makes_the_saved_runs_stale(tmp_path, monk
 
     spec = _saved_run_with_frozen_defaults(tmp_path, monkeypatch)
     plain = hashlib.sha256(json.dumps(asdict(spec), sort_keys=True, default=str).encode()).hexdigest()[:16]
-    assert spec.fingerprint() == plain and harness.finished(tmp_path, spec)
+    assert spec.fingerprint() == plain and harness.finished(records.by_id(tmp_path), spec)
 
     assert name not in spec.overrides()
     _change_default(monkeypatch, owner, name, value)
     try:
         assert configs.changed_defaults("CAI") == {f"algorithm.{name}": repr(value)}
-        assert not harness.finished(tmp_path, spec)
+        assert not harness.finished(records.by_id(tmp_path), spec)
     finally:
         monkeypatch.undo()
         configs.changed_defaults.cache_clear()
@@ -253,7 +255,7 @@ def test_a_changed_default_that_does_not_reach_the_run_leaves_it_finished(tmp_pa
     _change_default(monkeypatch, owner, name, value)
     try:
         assert configs.changed_defaults("CAI") == {f"algorithm.{name}": repr(value)}
-        assert harness.finished(tmp_path, spec)
+        assert harness.finished(records.by_id(tmp_path), spec)
         replay = configs.reaching_defaults("CAI", {"online": False})
         assert ("algorithm.n_steps" in replay) == (name == "n_steps")
     finally:
@@ -284,8 +286,7 @@ def test_a_diverging_run_is_recorded_and_the_grid_goes_on(tmp_path, monkeypatch)
     monkeypatch.setattr(CAI, "learn", diverge)
     specs = build_grid(**{**TINY, "seeds": 1, "steps": 200})
     harness.run_grid(specs, tmp_path, jobs=1, progress=False)
-    cai = json.loads((tmp_path / "runs" / "ThesisTracking-v0" / "CAI__gaussian__thesis__seed0.json").read_text())
-    ddpg = json.loads((tmp_path / "runs" / "ThesisTracking-v0" / "DDPG__seed0.json").read_text())
+    cai, ddpg = records.load_runs(tmp_path)
     assert "NaN" in cai["failed"] and cai["final_score"] is None
     assert ddpg["failed"] is None
     assert "| CAI gaussian thesis | 1 | – | – | – | – | 1 |" in report.build_report(tmp_path, figures=False)
@@ -295,9 +296,9 @@ def test_ray_backend_runs_the_tiny_grid(tmp_path):
     pytest.importorskip("ray")
     specs = build_grid(**{**TINY, "methods": ["CAI"], "steps": 200})
     harness.run_grid(specs, tmp_path, jobs=2, backend="ray", progress=False)
-    records = [json.loads(p.read_text()) for p in (tmp_path / "runs").rglob("*.json")]
-    assert sorted(r["seed"] for r in records) == [0, 1]
-    assert all(r["failed"] is None and r["curve"] for r in records)
+    runs = records.load_runs(tmp_path)
+    assert sorted(r["seed"] for r in runs) == [0, 1]
+    assert all(r["failed"] is None and r["curve"] for r in runs)
 
 
 @pytest.mark.parametrize(
@@ -355,7 +356,7 @@ def test_rejected_hyperparameters_fail_before_any_run(hyperparams, tmp_path, lin
     assert exit_.value.code == 2
     message = capsys.readouterr().err
     assert all(word in message for word in words), message
-    assert not (results / "runs").exists()
+    assert not records.runs_file(results).exists()
 
 
 def test_normalize_wraps_vecnormalize_and_scores_the_raw_task(tmp_path, monkeypatch):
@@ -403,6 +404,42 @@ def test_a_baselines_changed_n_steps_default_reaches_its_runs(monkeypatch):
     monkeypatch.setattr(configs, "frozen_defaults", lambda method: {"algorithm.n_steps": "1"})
     assert configs.reaching_defaults("DDPG", {"learning_rate": 1e-3}) == {"algorithm.n_steps": "3"}
     assert configs.reaching_defaults("DDPG", {"n_steps": 1}) == {}
+
+
+def test_run_records_are_one_sorted_line_each_and_a_run_again_replaces_its_line(tmp_path):
+    records.save_run(tmp_path, {"run_id": "ThesisTracking-v0/DDPG__seed0", "final_score": 1.0})
+    records.save_run(tmp_path, {"run_id": "ThesisTracking-v0/CAI__seed0", "final_score": 2.0})
+    records.save_run(tmp_path, {"run_id": "ThesisTracking-v0/DDPG__seed0", "final_score": 3.0})
+    lines = records.runs_file(tmp_path).read_text().splitlines()
+    assert [json.loads(line) for line in lines] == [
+        {"run_id": "ThesisTracking-v0/CAI__seed0", "final_score": 2.0},
+        {"run_id": "ThesisTracking-v0/DDPG__seed0", "final_score": 3.0},
+    ]
+
+
+def _save_many(folder, first):
+    for seed in range(first, first + 40):
+        records.save_run(folder, {"run_id": f"ThesisTracking-v0/CAI__seed{seed}"})
+
+
+def test_two_processes_adding_runs_to_one_folder_keep_all_of_them(tmp_path):
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(2) as pool:
+        list(pool.map(_save_many, [tmp_path, tmp_path], [0, 40]))
+    assert len(records.load_runs(tmp_path)) == 80
+
+
+def test_a_folder_of_one_file_a_run_is_packed_into_runs_jsonl(tmp_path):
+    """Results folders made when the harness wrote RESULTS/runs/TASK/NAME.json resume and report."""
+    old = {"run_id": "ThesisTracking-v0/CAI__seed0", "session": "s1", "final_score": 1.0}
+    path = tmp_path / "runs" / "ThesisTracking-v0" / "CAI__seed0.json"
+    path.parent.mkdir(parents=True)
+    path.write_text(json.dumps(old))
+    assert records.load_runs(tmp_path) == [
+        {"run_id": "ThesisTracking-v0/CAI__seed0", "sitting": "s1", "final_score": 1.0}
+    ]
+    assert not (tmp_path / "runs").exists() and records.runs_file(tmp_path).exists()
 
 
 @pytest.mark.parametrize("umask", [0o022, 0o077])

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from benchmarks import report, statistics
+from benchmarks import records, report, statistics
 
 REFERENCES = {
     "ThesisCartPole-v0": {"random": 0.0, "linear (LQR)": 1000.0},
@@ -78,7 +78,7 @@ def test_curve_band_is_the_median_over_runs_at_each_evaluation():
 def saved(label, task, seed, final, curve, failed=None):
     return {
         "run_id": f"{task}/{label.replace(' ', '__')}__seed{seed}",
-        "label": label, "method": label.split()[0], "task": task, "seed": seed, "steps": 20, "session": "s",
+        "label": label, "method": label.split()[0], "task": task, "seed": seed, "steps": 20, "sitting": "s",
         "failed": failed, "final_score": final, "final_scores": [] if failed else [final],
         "solved": False, "curve": curve, "steps_per_second": 100.0,
     }  # fmt: skip
@@ -95,9 +95,7 @@ def test_report_gives_the_aggregate_the_claims_and_who_reaches_the_level_first_i
             runs.append(saved("WF epsilon_greedy thesis", task, seed, bad, [[10, bad, 3.0], [20, bad, 6.0]]))
             runs.append(saved("TD3", task, seed, good, [[5, bad, 25.0], [10, level, 50.0]]))
     for run in runs:
-        path = tmp_path / "runs" / f"{run['run_id']}.json"
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(run))
+        records.save_run(tmp_path, run)
     (tmp_path / "references.json").write_text(json.dumps(REFERENCES))
     text = report.build_report(tmp_path, figures=True)
 
