@@ -44,6 +44,16 @@ def write_text(path: Path, text: str) -> None:
     _write(path, write)
 
 
+def write_bytes(path: Path, data: bytes) -> None:
+    def write(temporary: str) -> None:
+        with open(temporary, "wb") as stream:
+            stream.write(data)
+            stream.flush()
+            os.fsync(stream.fileno())
+
+    _write(path, write)
+
+
 def write_json(path: Path, data: Any) -> None:
     write_text(path, json.dumps(data, indent=1))
 

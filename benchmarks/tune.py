@@ -21,9 +21,13 @@ values in their place as the next trial of each study (then runs the studies as 
 point a probe found;
 ``--apply`` writes each study's chosen trial (validated, or else its best) into its shipped file,
 marked with the study (``apply_best``); given with ``--validate``, it applies what that validation chose.
+
+The repository keeps each journal gzipped, ``ALGO__TASK.log.gz`` (a tenth of the size); every command
+here unpacks it to the plain journal Optuna works on, and packs the journals it touched when it ends.
 """
 
 import argparse
+import gzip
 import json
 import math
 import os
@@ -36,6 +40,8 @@ from typing import Any
 
 import numpy as np
 
+from benchmarks.atomic import write_bytes
+
 STUDIES = Path(__file__).parent / "studies"
 THESIS_ALGOS = ("wf", "adhdp", "adhdp-delayed", "ia", "ia-delayed", "cai", "cai-var")
 THESIS_TASKS = ("ThesisTracking-v0", "ThesisTrackingObstacle-v0", "ThesisCartPole-v0")
@@ -44,8 +50,31 @@ SHIPPED = "shipped"  # validation's name for the file's entry run as it is
 
 
 def journal(mode: str, algo: str, task: str, folder: str | None = None) -> Path:
-    """A study's journal: ``benchmarks/studies/FOLDER/ALGO__TASK.log``, the folder by default the mode's."""
-    return STUDIES / (folder or mode) / f"{algo}__{task}.log"
+    """A study's journal: ``benchmarks/studies/FOLDER/ALGO__TASK.log``, the folder by default the mode's,
+    unpacked from its gzipped copy when that is newer (:func:`unpack`)."""
+    path = STUDIES / (folder or mode) / f"{algo}__{task}.log"
+    unpack(path)
+    return path
+
+
+def packed(path: Path) -> Path:
+    """Where the repository keeps the journal at ``path``: gzipped, beside it."""
+    return path.with_name(path.name + ".gz")
+
+
+def unpack(path: Path) -> None:
+    """Make the plain journal from its gzipped copy when the plain one is missing or older."""
+    copy = packed(path)
+    if copy.exists() and (not path.exists() or path.stat().st_mtime < copy.stat().st_mtime):
+        write_bytes(path, gzip.decompress(copy.read_bytes()))
+
+
+def pack(path: Path) -> None:
+    """Write the journal's gzipped copy (the same bytes for the same journal: no time stamp inside)."""
+    if path.exists():
+        data = gzip.compress(path.read_bytes(), compresslevel=9, mtime=0)
+        if not packed(path).exists() or packed(path).read_bytes() != data:
+            write_bytes(packed(path), data)
 
 
 def command(
@@ -180,6 +209,8 @@ def summary(folder: Path = STUDIES) -> str:
         "| study | trials (complete, pruned, failed) | best value | best trial | its parameters |",
         "|---" * 5 + "|",
     ]
+    for copy in sorted(folder.glob("*/*.log.gz")):
+        unpack(copy.with_suffix(""))
     for path in sorted(folder.glob("*/*.log")):
         storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
         for study in optuna.get_all_study_summaries(storage):
@@ -457,6 +488,15 @@ def main(argv: list[str] | None = None) -> None:
         help="queue the file's settings with these raw values first",
     )
     args = parser.parse_args(argv)
+    try:
+        _run(args)
+    finally:
+        for task in args.tasks:
+            for algo in args.algos:
+                pack(STUDIES / (args.folder or args.mode) / f"{algo}__{task}.log")
+
+
+def _run(args: argparse.Namespace) -> None:
     if args.enqueue:
         values = dict(args.enqueue)
         for task in args.tasks:

@@ -163,6 +163,24 @@ def test_ladder_runs_its_rungs_and_writes_the_table(tmp_path, monkeypatch):
     assert "| C |" in text and "| DDPG |" in text and "| A |" not in text  # only the rungs run at this budget
 
 
+def test_a_journal_kept_gzipped_is_unpacked_with_its_trials_and_packed_to_the_same_bytes(tmp_path, monkeypatch):
+    from benchmarks import tune
+
+    monkeypatch.setattr(tune, "STUDIES", tmp_path)
+    path = tune.journal("thesis", "cai", "ThesisTracking-v0")
+    path.parent.mkdir()
+    study = tune.open_study(path, "thesis", "cai", "ThesisTracking-v0")
+    study.optimize(lambda trial: trial.suggest_float("x", 0, 1), n_trials=3)
+    tune.pack(path)
+    copy = tune.packed(path)
+    first = copy.read_bytes()
+    tune.pack(path)
+    assert copy.read_bytes() == first and len(first) < path.stat().st_size
+    path.unlink()  # a fresh clone holds only the gzipped copy
+    again = tune.journal("thesis", "cai", "ThesisTracking-v0")
+    assert again == path and len(tune.open_study(again, "thesis", "cai", "ThesisTracking-v0").trials) == 3
+
+
 def test_tune_commands_keep_the_study_in_its_journal(tmp_path):
     from benchmarks import tune
 
