@@ -9,7 +9,7 @@ STAMP := $(VENV)/.installed
 
 # --no-compile: pip leaves bytecode to the first import of each module, which compiles only what
 # is used; the set-up took 107-113 s with it and 193-210 s without (benchmarks/setup_time.sh,
-# benchmarks/results/setup-time.txt).
+# experiments/results/setup-time.txt).
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --no-compile -c constraints.txt torch==2.13.0
@@ -25,6 +25,7 @@ smoke: $(STAMP)
 	$(PY) -m benchmarks.demo
 
 test: $(STAMP)
+	$(VENV)/bin/lint-imports
 	$(PY) -m pytest -q
 	$(VENV)/bin/ruff check .
 

@@ -36,11 +36,21 @@ from typing import Any
 
 from benchmarks.atomic import write_json
 from benchmarks.configs import ConfigError, RunSpec, build_grid
-from benchmarks.defaults import commit
+from benchmarks.models import divergence_check, make_model
 
 REFERENCE = "DDPG"
 FILE = "compute.json"
 _clock = time.process_time  # this process's CPU-seconds (a test gives a clock of its own)
+
+
+def commit() -> str:
+    """The repository's commit, for the record of a measurement ("unknown" outside a git clone)."""
+    import subprocess
+
+    result = subprocess.run(
+        ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=Path(__file__).parent
+    )
+    return result.stdout.strip() or "unknown"
 
 
 def configurations(specs: list[RunSpec]) -> dict[str, dict[str, RunSpec]]:
@@ -64,7 +74,6 @@ def measure_task(
     """
     import torch as th
 
-    from benchmarks.harness import _divergence_check, make_model
     from benchmarks.scoring import speed_probe
 
     if reference not in specs:
@@ -80,7 +89,7 @@ def measure_task(
         models[label] = model = make_model(spec, seed=spec.seed)
         warm_up = int(getattr(model, "learning_starts", 0) or 0) + 200  # past the random steps, into updates
         try:
-            model.learn(warm_up, callback=_divergence_check())
+            model.learn(warm_up, callback=divergence_check())
         except (ValueError, FloatingPointError, RuntimeError) as error:
             if label == reference:
                 raise
@@ -92,7 +101,7 @@ def measure_task(
                 continue
             start = _clock()
             try:
-                models[label].learn(steps, reset_num_timesteps=False, callback=_divergence_check())
+                models[label].learn(steps, reset_num_timesteps=False, callback=divergence_check())
             except (ValueError, FloatingPointError, RuntimeError) as error:
                 if label == reference:
                     raise

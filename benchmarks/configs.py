@@ -147,7 +147,7 @@ class RunSpec:
 
     def overrides(self) -> dict[str, Any]:
         """What the run gives its constructor beyond the defaults: its entry, and for a thesis method
-        the grid's exploration. :func:`benchmarks.harness.make_model` builds the model from it, and the
+        the grid's exploration. :func:`benchmarks.models.make_model` builds the model from it, and the
         fingerprint leaves out the defaults it sets (:func:`reaching_defaults`)."""
         if self.method in BASELINES:
             return dict(self.hyperparams)

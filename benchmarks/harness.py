@@ -35,58 +35,11 @@ from typing import Any
 import numpy as np
 
 from benchmarks.atomic import write_json
-from benchmarks.configs import TASKS, ConfigError, RunSpec, build_grid, config_path, zoo_algo
+from benchmarks.configs import TASKS, ConfigError, RunSpec, build_grid
+from benchmarks.models import divergence_check, make_model, validate
 from benchmarks.records import by_id, load_runs, save_run
 
-# ---- building a model from a run's hyperparameters ----------------------------------------
-
-
-def make_model(spec: RunSpec, tensorboard_log: str | None = None, seed: int | None = None) -> Any:
-    """The model of one run: its entry (as read from the shipped file when the grid was built) and
-    the grid's exploration, turned into a model by rl-zoo3's own code, as ``python -m
-    sb3_contcontrol.zoo train`` does it (:func:`sb3_contcontrol.zoo.build_model`). The zoo's
-    ``normalize`` (VecNormalize) works: evaluation normalises observations with the run's frozen
-    statistics and scores the raw task."""
-    from sb3_contcontrol.zoo import build_model
-
-    model, _ = build_model(
-        zoo_algo(spec.method),
-        spec.task,
-        config_path(spec.method, spec.mode),
-        seed=spec.seed if seed is None else seed,
-        hyperparams=spec.overrides(),
-        n_timesteps=spec.steps,
-        tensorboard_log=tensorboard_log,
-    )
-    return model
-
-
-def validate(specs: Iterable[RunSpec]) -> None:
-    """Build each distinct configuration once, so a bad file fails before any run starts."""
-    seen = set()
-    for spec in specs:
-        key = (spec.label, spec.task)
-        if key not in seen:
-            seen.add(key)
-            make_model(spec, seed=0).env.close()
-
-
 # ---- one run ------------------------------------------------------------------------------
-
-
-def _divergence_check() -> Any:
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    class DivergenceCheck(BaseCallback):
-        """Stops a run whose actions turn NaN or infinite (SB3 would go on silently)."""
-
-        def _on_step(self) -> bool:
-            actions = self.locals.get("actions")
-            if actions is not None and not np.all(np.isfinite(actions)):
-                raise FloatingPointError(f"non-finite action at step {self.num_timesteps}")
-            return True
-
-    return DivergenceCheck()
 
 
 def execute_run(spec: RunSpec, results: str, sitting: str) -> dict[str, Any]:
@@ -120,7 +73,7 @@ def execute_run(spec: RunSpec, results: str, sitting: str) -> dict[str, Any]:
         model = make_model(spec, tensorboard_log=str(Path(results) / "tensorboard"))  # the zoo adds the task
         model.learn(
             spec.steps,
-            callback=CallbackList([_divergence_check(), evaluation]),
+            callback=CallbackList([divergence_check(), evaluation]),
             tb_log_name=spec.label.replace(" ", "__") + f"__seed{spec.seed}",
         )
         if not all(bool(th.isfinite(p).all()) for p in model.policy.parameters()):

@@ -53,7 +53,7 @@ def build_model(
 
 
 def add_diagnosis_arguments(parser: argparse.ArgumentParser) -> None:
-    """The options the diagnosis scripts (``benchmarks.obstacle``, ``benchmarks.tracking``) share: which
+    """The options the diagnosis scripts (``experiments.obstacle``, ``experiments.tracking``) share: which
     methods to train with their shipped settings (or those with ``--set``'s overrides), on which seeds, in
     which mode, for how many steps."""
     parser.add_argument("--methods", nargs="+", default=["CAI"], choices=[*THESIS_METHODS, *BASELINES])

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from benchmarks import compute, harness, report, scoring
+from benchmarks import compute, report, scoring
 from benchmarks.configs import ConfigError, build_grid
 from tests.test_harness import saved_run, write_runs
 
@@ -45,7 +45,7 @@ def fake_models(monkeypatch):
     models = {}
     monkeypatch.setattr(compute, "_clock", clock)
     monkeypatch.setattr(scoring, "speed_probe", lambda: 0.5)
-    monkeypatch.setattr(harness, "make_model", lambda spec, seed=None: models[spec.label])
+    monkeypatch.setattr(compute, "make_model", lambda spec, seed=None: models[spec.label])
     return clock, models
 
 

@@ -37,7 +37,7 @@ GENERATED = [
     pytest.param(page, arguments, block, id=f"{page.name}-{arguments or 'all'}")
     for page in PAGES
     for arguments, block in re.findall(
-        r"<!-- python -m benchmarks\.targets ?(.*?) -->\n(.*?)<!-- /", page.read_text(), flags=re.S
+        r"<!-- python -m experiments\.targets ?(.*?) -->\n(.*?)<!-- /", page.read_text(), flags=re.S
     )
 ]
 
@@ -48,14 +48,14 @@ def test_the_readme_has_its_generated_tables():
 
 @pytest.mark.parametrize(("page", "arguments", "block"), GENERATED)
 def test_a_generated_table_is_what_its_command_prints_now(page, arguments, block, capsys):
-    """A table between ``<!-- python -m benchmarks.targets ARGS -->`` and the next ``<!-- /... -->`` has the rows
+    """A table between ``<!-- python -m experiments.targets ARGS -->`` and the next ``<!-- /... -->`` has the rows
     the command prints now, from the shipped files and the runs on file: a file's entry or a run changed without
     the page following goes red. (The lines that are not table rows are the page's own words.)"""
-    from benchmarks import targets
+    from experiments import targets
 
     targets.main(arguments.split())
 
     def rows(text: str) -> list[str]:
         return [line for line in text.splitlines() if line.startswith("|")]
 
-    assert rows(block) == rows(capsys.readouterr().out), f"{page.name}: python -m benchmarks.targets {arguments}"
+    assert rows(block) == rows(capsys.readouterr().out), f"{page.name}: python -m experiments.targets {arguments}"

@@ -1,6 +1,6 @@
 """Is it CAI's critic or CAI's rule? An ablation that judges CAI's tried actions with a Q critic.
 
-    python -m benchmarks.cai_critic --critic state action --seeds 101 102 103 --jobs 2
+    python -m experiments.cai_critic --critic state action --seeds 101 102 103 --jobs 2
 
 On the obstacle task, replay mode lifts every method whose critic is an action value Q(s, a) to
 about -0.8 a step, and does not lift CAI, tuned or not (docs/cai.md). CAI differs from them in
@@ -20,7 +20,7 @@ the Q-judged rule reaches the Q methods' scores, CAI's state-value critic is wha
 here; if not, the rule of moving toward tried actions is. Not a shipped variant: an ablation.
 
 ``--task ThesisTracking-v0`` runs it on tracking (the record then holds the catch-up measures of
-``benchmarks.tracking``) and ``--mode thesis`` on the thesis-mode file: there Q takes one plain SGD
+``experiments.tracking``) and ``--mode thesis`` on the thesis-mode file: there Q takes one plain SGD
 step a transition, at the V critic's rate, toward r + γ (1 - done) Q(s', clip(A(s'))) (no target
 network, as in thesis mode), and the test is taken before that step, as CAI takes δ.
 
@@ -48,10 +48,10 @@ from torch import nn
 from torch.nn import functional as F
 
 from benchmarks.learning import append, assignment, build_model, load, recorded_entry
-from benchmarks.obstacle import TASK as OBSTACLE
-from benchmarks.obstacle import anatomy
-from benchmarks.tracking import TASK as TRACKING
-from benchmarks.tracking import following
+from experiments.obstacle import TASK as OBSTACLE
+from experiments.obstacle import anatomy
+from experiments.tracking import TASK as TRACKING
+from experiments.tracking import following
 from sb3_contcontrol import CAI
 
 
@@ -237,7 +237,7 @@ def main() -> None:
         "--set", nargs="*", default=[], type=assignment, help="overrides of the mode's file values as key=json"
     )
     parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--out", type=Path, default=Path("benchmarks/results/cai-critic-ablation.jsonl"))
+    parser.add_argument("--out", type=Path, default=Path("experiments/results/cai-critic-ablation.jsonl"))
     args = parser.parse_args()
     if args.steps < 1:
         parser.error(f"--steps must be a positive number of training steps, got {args.steps}")

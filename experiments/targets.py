@@ -1,12 +1,12 @@
 """The learning targets of the tuning issue, against the runs of the shipped settings.
 
-    python -m benchmarks.targets                       # the table, from the runs on file
-    python -m benchmarks.targets --missing             # the benchmarks.learning commands still to run
-    python -m benchmarks.targets --methods CAI CAI-var # the rows of some variants (the docs' pages)
-    python -m benchmarks.targets --matrix              # a variant a row, a task a column (the README)
-    python -m benchmarks.targets --value-scales        # each shipped thesis-mode entry's value scale (the README)
+    python -m experiments.targets                       # the table, from the runs on file
+    python -m experiments.targets --missing             # the benchmarks.learning commands still to run
+    python -m experiments.targets --methods CAI CAI-var # the rows of some variants (the docs' pages)
+    python -m experiments.targets --matrix              # a variant a row, a task a column (the README)
+    python -m experiments.targets --value-scales        # each shipped thesis-mode entry's value scale (the README)
 
-Reads ``benchmarks/results/tuned-thesis-mode.jsonl`` (written by ``python -m benchmarks.learning
+Reads ``experiments/results/tuned-thesis-mode.jsonl`` (written by ``python -m benchmarks.learning
 --methods M --tasks T --seeds 10 --steps 100000 --out ...``) and keeps, for every variant and
 thesis task, only the runs whose settings are the shipped file's entry as it is now (a run of
 settings since replaced does not count) on the evaluation seeds 0-9. Each row gives the mean ±

@@ -1,6 +1,6 @@
 """What a new user gets: ``X("MlpPolicy", "ThesisCartPole-v0").learn()``, every default, for each class.
 
-    python -m benchmarks.defaults --seeds 5 --jobs 2
+    python -m experiments.defaults --seeds 5 --jobs 2
 
 No hyperparameter file, no preset: the constructor's defaults (replay mode), the default
 budget of ``learn()`` (100,000 steps) and the task's default (failure) reward. Each run's greedy
@@ -15,7 +15,8 @@ A candidate for a new default is tried with ``--set key=json`` (constructor keyw
 ``--set actor_rule='"gradient"'``), on tuning seeds (``--first-seed 100``), before the default
 changes; its runs carry their ``overrides``, and the table shows the defaults only:
 
-    python -m benchmarks.defaults --classes InterpolatingActors --set actor_rule='"gradient"' --first-seed 100 --seeds 2
+    python -m experiments.defaults --classes InterpolatingActors --set actor_rule='"gradient"' \
+        --first-seed 100 --seeds 2
 
 ``policy_kwargs`` may be given as rl-zoo3 writes it, a string (``--set
 policy_kwargs='"dict(activation_fn=nn.ReLU)"'``): it is parsed as the zoo's files are, without eval.
@@ -25,8 +26,8 @@ episodes) and counts, over each N steps, how the training episodes ended (the ca
 the pole past 12 degrees, or the 1000 steps): the run's ``curve`` and ``endings``. It shows a policy
 that balanced and then lost it, which the final score alone cannot:
 
-    python -m benchmarks.defaults --classes ADHDP --seeds 1 --first-seed 2 --curve-every 5000 \\
-        --out benchmarks/results/defaults-cartpole-curves.jsonl
+    python -m experiments.defaults --classes ADHDP --seeds 1 --first-seed 2 --curve-every 5000 \\
+        --out experiments/results/defaults-cartpole-curves.jsonl
 
 ``--classes DDPG`` is the reference for ADHDP's row: SB3's DDPG set up as ADHDP's defaults are (its
 networks, Gaussian exploration N(0, σ²) with ADHDP's σ, its n-step return and learning-rate schedule;

@@ -1,6 +1,6 @@
 """Can the actor's network hold a good tracking policy? An imitation ablation.
 
-    python -m benchmarks.distill --tasks ThesisTracking-v0 ThesisTrackingObstacle-v0 --seeds 0 1 2
+    python -m experiments.distill --tasks ThesisTracking-v0 ThesisTrackingObstacle-v0 --seeds 0 1 2
 
 CAI misses its tracking targets (docs/cai.md). Its actor is a small network, so one reading is
 that the network cannot represent a better policy, whatever the learning rule. This script
@@ -15,7 +15,7 @@ is labelled with the reference's action and kept. ``--rounds`` x ``--episodes`` 
 from seeds 20,000 and up, so they never repeat the evaluation episodes (10,000-10,009).
 
 The network is then scored greedily on the evaluation episodes, as every learned policy is
-(``benchmarks.tracking.following`` and ``benchmarks.obstacle.anatomy`` give the split of the
+(``experiments.tracking.following`` and ``experiments.obstacle.anatomy`` give the split of the
 score). If the imitated network comes close to its teacher, the network can hold the policy and
 what CAI lacks is in how it learns; if not, the network is a limit by itself.
 
@@ -33,8 +33,8 @@ import numpy as np
 
 from benchmarks.configs import THESIS_METHODS
 from benchmarks.learning import append, assignment, build_model, load
-from benchmarks.obstacle import anatomy
-from benchmarks.tracking import following
+from experiments.obstacle import anatomy
+from experiments.tracking import following
 from sb3_contcontrol.envs import DetourPursuitPolicy, GreedyPursuitPolicy
 
 TASKS = ("ThesisTracking-v0", "ThesisTrackingObstacle-v0")
@@ -140,7 +140,7 @@ def main() -> None:
     parser.add_argument(
         "--set", nargs="*", default=[], type=assignment, help="overrides of the file's values as key=json"
     )
-    parser.add_argument("--out", type=Path, default=Path("benchmarks/results/distill.jsonl"))
+    parser.add_argument("--out", type=Path, default=Path("experiments/results/distill.jsonl"))
     args = parser.parse_args()
 
     import torch as th

@@ -1,10 +1,10 @@
 """Is the end of a run only noisy? The greedy policy with the actor's weights averaged over the run's last part.
 
-    python -m benchmarks.actor_average --seeds 101 102 103 104 105 106 --jobs 2
+    python -m experiments.actor_average --seeds 101 102 103 104 105 106 --jobs 2
 
 Thesis-mode CAI on the obstacle task ends chaotically: rounding a setting in its fourth digit moves a
 seed's final score by up to 0.39 a step, and a seed's greedy score moves by up to 1.2 between the
-evaluations at 90,000 and 100,000 steps (docs/cai.md; ``benchmarks/results/cai-obstacle-plateau.jsonl``).
+evaluations at 90,000 and 100,000 steps (docs/cai.md; ``experiments/results/cai-obstacle-plateau.jsonl``).
 If that spread were plain SGD noise around a better policy, averaging the iterates (Polyak and Juditsky
 1992; stochastic weight averaging) would score better than the last one.
 
@@ -31,8 +31,8 @@ from stable_baselines3.common.callbacks import BaseCallback
 
 from benchmarks.learning import append, assignment, build_model, load, recorded_entry
 from benchmarks.learning import key as learning_key
-from benchmarks.obstacle import TASK as OBSTACLE
 from benchmarks.scoring import evaluate
+from experiments.obstacle import TASK as OBSTACLE
 
 
 class ActorAverages(BaseCallback):
@@ -134,7 +134,7 @@ def main() -> None:
     parser.add_argument("--ema", type=float, nargs="+", default=[1e-3, 1e-4])
     parser.add_argument("--set", nargs="*", type=assignment, default=[], help="overrides of the file, key=json")
     parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1))
-    parser.add_argument("--out", type=Path, default=Path("benchmarks/results/cai-obstacle-actor-average.jsonl"))
+    parser.add_argument("--out", type=Path, default=Path("experiments/results/cai-obstacle-actor-average.jsonl"))
     args = parser.parse_args()
     if args.steps <= 0:
         parser.error(f"--steps {args.steps}: expected a number of steps > 0")

@@ -1,6 +1,6 @@
 """Figure: a trained Wire Fitting Q(s, ·) for one state of the cart pole (a 1-D action).
 
-    python -m benchmarks.wire_figure --steps 30000 --out docs/wire_fitting_q.png
+    python -m experiments.wire_figure --steps 30000 --out docs/wire_fitting_q.png
 
 Trains Wire Fitting in thesis mode on ThesisCartPole-v0 (survival reward, see docs/wire_fitting.md), then
 draws, for one start state, each wire (a_i(s), q_i(s)) and the interpolation Q(s, a) over a

@@ -1,13 +1,13 @@
 """The ADHDP ladder: from SB3's DDPG to this project's ADHDP in replay mode, one change at a time.
 
-    python -m benchmarks.ladder --seeds 5 --steps 30000
+    python -m experiments.ladder --seeds 5 --steps 30000
 
 DDPG and ADHDP share the learning rule (a Q critic, an actor that climbs ∂Q/∂a, here both with
 replay, Polyak targets and Adam); DDPG learns the tracking task and ADHDP, in the thesis's form,
 collapses to a corner action. Each rung below changes one thing from the rung it names, so the
 table shows which change decides. Runs are ``benchmarks.learning`` runs (the shipped files with
 overrides, scored greedily on the unwrapped task), kept in ``--out``; a finished run is not run
-again. The table goes beside ``--out``, as ``benchmarks/results/ladder-adhdp.md``.
+again. The table goes beside ``--out``, as ``experiments/results/ladder-adhdp.md``.
 """
 
 import argparse

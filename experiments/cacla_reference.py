@@ -1,6 +1,6 @@
 """Is it the method or this package? Online CACLA written again from its two update rules.
 
-    python -m benchmarks.cacla_reference --seeds 101 102 103 104 105 106 --jobs 2
+    python -m experiments.cacla_reference --seeds 101 102 103 104 105 106 --jobs 2
 
 Thesis-mode CAI stops near -1.1 a step on the obstacle task, short of the issue's -1.0. To tell the
 method from the implementation, this script trains a second, independent CAI: one short loop in plain
@@ -17,7 +17,7 @@ hyperparameters of the shipped thesis-mode entry (``--task``'s, read from ``hype
 
 (the actor's target is u with ``improve_toward: sampled``, a with ``executed``). The greedy policy clip(A(s))
 is scored as every run is (``benchmarks.scoring``: the 10 evaluation episodes) with the obstacle's
-anatomy (``benchmarks.obstacle``). If these runs score like the package's on the same seeds, the plateau is
+anatomy (``experiments.obstacle``). If these runs score like the package's on the same seeds, the plateau is
 the method's at these settings, not a bug of the package's; the two do not draw the same random numbers,
 so they agree in distribution over seeds, not seed by seed.
 
@@ -172,8 +172,8 @@ def from_entry(settings: dict[str, Any], env: gym.Env, seed: int) -> ReferenceCA
 
 
 def run(task: str, seed: int, steps: int, overrides: dict[str, Any]) -> dict[str, Any]:
-    from benchmarks.obstacle import anatomy
     from benchmarks.scoring import evaluate
+    from experiments.obstacle import anatomy
 
     th.set_num_threads(1)
     settings = entry("CAI", task, overrides)
@@ -198,7 +198,7 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=100_000)
     parser.add_argument("--set", nargs="*", type=assignment, default=[], help="overrides of the file, key=json")
     parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1))
-    parser.add_argument("--out", type=Path, default=Path("benchmarks/results/cacla-reference.jsonl"))
+    parser.add_argument("--out", type=Path, default=Path("experiments/results/cacla-reference.jsonl"))
     args = parser.parse_args()
     if args.steps <= 0:
         parser.error(f"--steps {args.steps}: expected a number of steps > 0")

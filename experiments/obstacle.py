@@ -1,6 +1,6 @@
 """Where a policy loses on the obstacle task: behind the wall, or while following.
 
-    python -m benchmarks.obstacle --methods CAI CAI-var --seeds 0 1 2
+    python -m experiments.obstacle --methods CAI CAI-var --seeds 0 1 2
 
 Trains each method with its shipped settings (``benchmarks.learning``'s runs, thesis mode for
 the thesis's methods, ``--mode replay`` for theirs) and scores the greedy policy on the 10

@@ -1,6 +1,6 @@
 """Where a policy loses on the tracking task: catching up, or following once it has.
 
-    python -m benchmarks.tracking --methods CAI --seeds 0 1 2 --steps 100000
+    python -m experiments.tracking --methods CAI --seeds 0 1 2 --steps 100000
 
 Trains each method with its shipped settings (``benchmarks.learning``'s runs, thesis mode for the
 thesis's methods unless ``--mode replay``) and scores the greedy policy on the 10 evaluation

@@ -1,0 +1,1 @@
+"""The research record: the investigations behind the shipped settings and the benchmark (see README.md)."""
