@@ -5,7 +5,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: demo smoke test lint mutation clean
+.PHONY: demo smoke test docs lint mutation clean
 
 # --no-compile: pip leaves bytecode to the first import of each module, which compiles only what
 # is used; the set-up took 107-113 s with it and 193-210 s without (benchmarks/setup_time.sh,
@@ -13,7 +13,7 @@ STAMP := $(VENV)/.installed
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --no-compile -c constraints.txt torch==2.13.0
-	$(PY) -m pip install --quiet --no-compile -c constraints.txt -e '.[dev,zoo,bench,ray]'
+	$(PY) -m pip install --quiet --no-compile -c constraints.txt -e '.[dev,zoo,bench,ray,docs]'
 	touch $(STAMP)
 
 # The main job: the benchmark harness's quick suite; leaves results/quick/report.md.
@@ -26,8 +26,13 @@ smoke: $(STAMP)
 
 test: $(STAMP)
 	$(VENV)/bin/lint-imports
+	$(VENV)/bin/mkdocs build --strict --site-dir $$(mktemp -d)
 	$(PY) -m pytest -q
 	$(VENV)/bin/ruff check .
+
+# The documentation site, built into site/ (strict: a warning or a broken link fails the build).
+docs: $(STAMP)
+	$(VENV)/bin/mkdocs build --strict
 
 # Mutation testing of the learning rules (mutmut; configuration in pyproject.toml). Slow: not part of `make test`.
 mutation: $(STAMP)
@@ -39,4 +44,4 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff format --check .
 
 clean:
-	rm -rf $(VENV) build *.egg-info
+	rm -rf $(VENV) build site *.egg-info

@@ -10,6 +10,6 @@ from sb3_contcontrol.common.schedules import DelayedActorUpdates, ExponentialSch
 from sb3_contcontrol.interpolating_actors import InterpolatingActors
 from sb3_contcontrol.wire_fitting import WireFitting
 
-__version__ = "0.1.0"
+__version__ = "0.2.0.dev0"
 
 __all__ = ["ADHDP", "CAI", "DelayedActorUpdates", "ExponentialSchedule", "InterpolatingActors", "WireFitting"]

@@ -152,3 +152,11 @@ def test_plain_constructor_takes_three_step_returns_and_a_decaying_rate_the_pres
     assert algorithm("MlpPolicy", "ThesisCartPole-v0", n_steps=1).n_steps == 1
     # Interpolating Actors inherits ADHDP's constructor but not this default: its plain one is one-step.
     assert InterpolatingActors("MlpPolicy", "ThesisCartPole-v0").n_steps == 1
+
+
+def test_the_package_reports_the_version_it_was_installed_as():
+    from importlib.metadata import version
+
+    import sb3_contcontrol
+
+    assert sb3_contcontrol.__version__ == version("sb3-contcontrol")

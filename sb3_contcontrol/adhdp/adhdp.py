@@ -56,23 +56,24 @@ class ADHDP(ThesisOffPolicyAlgorithm):
     :param env: the environment to learn from (if registered in Gym, can be str)
     :param learning_rate: the critic's learning rate α; by default ``"lin_0.001"``, 0.001 decaying
         linearly to 0 over the run (presets: constant)
-    :param actor_learning_rate: the actor's learning rate β (None: the same as α)
-    :param online: thesis mode (one SGD update per step, no replay, no target network) or replay mode
-    :param buffer_size: size of the replay buffer (replay mode)
-    :param learning_starts: steps of random actions before learning starts
-    :param batch_size: minibatch size (replay mode)
-    :param tau: Polyak coefficient of the target networks, None for none (replay mode)
-    :param gamma: the discount factor
-    :param train_freq: update the model every ``train_freq`` steps (replay mode)
-    :param gradient_steps: gradient steps after each rollout (replay mode)
-    :param exploration: ``"gaussian"`` (σ = ``exploration_std``), ``"epsilon_greedy"`` or None
-    :param actor_update_probability: chance that an update moves the actor, or a schedule
-        (``"delayed"`` or ``DelayedActorUpdates()`` for the delayed version)
     :param actor_gradient: where ∂Q/∂a is taken: ``"raw"`` (at A(s), the thesis), ``"clipped"``
         or ``"straight_through"`` (see above)
     :param n_steps: the critic's n-step return; None (the default): 3 in replay mode, 1 (the thesis's
         one-step target, the only one it takes) in thesis mode. The presets give 1
-    :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``tensorboard_log``, ``seed``, ...)
+    :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``tensorboard_log``, ``seed``, ...); among them:
+
+        - ``actor_learning_rate``: the actor's learning rate β (None: the same as α)
+        - ``online``: thesis mode (one SGD update per step, no replay, no target network) or replay mode
+        - ``buffer_size``: size of the replay buffer (replay mode)
+        - ``learning_starts``: steps of random actions before learning starts
+        - ``batch_size``: minibatch size (replay mode)
+        - ``tau``: Polyak coefficient of the target networks, None for none (replay mode)
+        - ``gamma``: the discount factor
+        - ``train_freq``: update the model every ``train_freq`` steps (replay mode)
+        - ``gradient_steps``: gradient steps after each rollout (replay mode)
+        - ``exploration``: ``"gaussian"`` (σ = ``exploration_std``), ``"epsilon_greedy"`` or None
+        - ``actor_update_probability``: chance that an update moves the actor, or a schedule
+            (``"delayed"`` or ``DelayedActorUpdates()`` for the delayed version)
     """
 
     policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": MlpPolicy}

@@ -18,7 +18,7 @@ class ADHDPPolicy(ActorCriticPolicy):
     ``actor_output`` is the actor's output layer: ``"tanh"`` (the default, as DDPG's), which
     keeps A(s) inside the action range, or ``"linear"``, the thesis's, whose output can drift
     outside it, where the critic has never seen an action: on the tracking task that actor
-    runs to a corner and stays there (the ladder in docs/adhdp.md; benchmarks/results/ladder-adhdp.md).
+    runs to a corner and stays there (the ladder in docs/adhdp.md; experiments/results/ladder-adhdp.md).
     An explicit ``actor_output_activation`` (any module class, or None for linear) wins over it.
     Takes the other keywords of :class:`sb3_contcontrol.common.policies.ActorCriticPolicy`.
 

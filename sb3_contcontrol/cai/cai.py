@@ -48,24 +48,25 @@ class CAI(ThesisOffPolicyAlgorithm):
     :param env: the environment to learn from (if registered in Gym, can be str)
     :param learning_rate: the critic's learning rate α; by default ``"lin_0.001"``, 0.001 decaying
         linearly to 0 over the run (presets: constant)
-    :param actor_learning_rate: the actor's learning rate β (None: the same as α)
-    :param online: thesis mode (one SGD update per step, no replay, no target network) or replay mode
     :param variance: CACLA+Var: repeat (or weight) actor updates by ⌈δ / √var⌉
     :param variance_rate: β_v, the step size of the running variance of δ, in (0, 1]
     :param improve_toward: what the actor moves toward when δ > 0: ``"executed"``, the action the env ran
         (clipped to [-1, 1] in the scaled space), or ``"sampled"``, the exploration sample before the
         clip (it may lie outside [-1, 1]; the actor's output is clipped when executed either way)
-    :param buffer_size: size of the replay buffer (replay mode)
-    :param learning_starts: steps of random actions before learning starts
-    :param batch_size: minibatch size (replay mode)
-    :param tau: Polyak coefficient of the critic's target network, None for no target (replay mode)
-    :param gamma: the discount factor
-    :param train_freq: update the model every ``train_freq`` steps (replay mode)
-    :param gradient_steps: gradient steps after each rollout (replay mode)
     :param n_steps: the critic's n-step return; None (the default): 3 in replay mode, 1 (the thesis's
         one-step target, the only one it takes) in thesis mode. The presets give 1
     :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``exploration``,
-        ``exploration_std``, ``actor_update_probability``, ``tensorboard_log``, ``seed``, ...)
+        ``exploration_std``, ``actor_update_probability``, ``tensorboard_log``, ``seed``, ...); among them:
+
+        - ``actor_learning_rate``: the actor's learning rate β (None: the same as α)
+        - ``online``: thesis mode (one SGD update per step, no replay, no target network) or replay mode
+        - ``buffer_size``: size of the replay buffer (replay mode)
+        - ``learning_starts``: steps of random actions before learning starts
+        - ``batch_size``: minibatch size (replay mode)
+        - ``tau``: Polyak coefficient of the critic's target network, None for no target (replay mode)
+        - ``gamma``: the discount factor
+        - ``train_freq``: update the model every ``train_freq`` steps (replay mode)
+        - ``gradient_steps``: gradient steps after each rollout (replay mode)
     """
 
     policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": MlpPolicy}

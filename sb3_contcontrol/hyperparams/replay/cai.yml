@@ -39,7 +39,7 @@ ThesisTrackingObstacle-v0:
   exploration_std: 0.2622
   actor_learning_rate: lin_0.001  # trial 15's lin_2.955e-05 replaced (session 28): better on each of tuning seeds 101-106,
   # mean -1.441 against -1.731; python -m benchmarks.learning --methods CAI --mode replay --tasks ThesisTrackingObstacle-v0
-  # --seeds 6 --first-seed 101 --jobs 2 --out benchmarks/results/cai-replay-obstacle-actor-rate.jsonl
+  # --seeds 6 --first-seed 101 --jobs 2 --out experiments/results/cai-replay-obstacle-actor-rate.jsonl
   # --set actor_learning_rate='"lin_0.001"', and the same with '"lin_2.955e-05"' (docs/cai.md)
   reward_scale: 2.005
   improve_toward: sampled

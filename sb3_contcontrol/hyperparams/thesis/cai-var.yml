@@ -49,7 +49,7 @@ ThesisCartPole-v0:
   # Since changed: the rates decay linearly to 0 (lin_0.01 for 0.01), so that the policy found by
   # mid-run is kept to the end; 12 of 12 solved on tuning seeds 101-112 against 11 of 12 for the
   # constant rate (python -m benchmarks.learning --methods CAI-var --tasks ThesisCartPole-v0 --seeds 12
-  # --first-seed 101 --set learning_rate='"lin_0.01"' --out benchmarks/results/cai-var-cartpole-decay.jsonl).
+  # --first-seed 101 --set learning_rate='"lin_0.01"' --out experiments/results/cai-var-cartpole-decay.jsonl).
   policy: MlpPolicy
   variance: true  # CACLA+Var
   online: true

@@ -13,7 +13,7 @@ ThesisTracking-v0:
   # own critic settings' -0.263 +- 0.027, better on 9 of 12 (session 24, docs/cai.md);
   # python -m benchmarks.learning --methods CAI --tasks ThesisTracking-v0 --seeds 12 --first-seed 101 --jobs 2
   # --set gamma=0.9322 learning_rate=0.09674 reward_scale=0.1093 policy_kwargs='"dict(net_arch=[64], activation_fn=nn.ReLU)"'
-  # --out benchmarks/results/cai-tracking-relu.jsonl (and the same without --set, the file before).
+  # --out experiments/results/cai-tracking-relu.jsonl (and the same without --set, the file before).
   policy: MlpPolicy
   online: true
   learning_starts: 0
