@@ -163,7 +163,7 @@ class RunSpec:
         return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
-# The constructor defaults of every method when fingerprints began to cover them (2026-12-19, session 25).
+# The constructor defaults of every method when fingerprints began to cover them (2026-12-19).
 # A fingerprint adds only the defaults that differ from these, so the runs saved before keep theirs, and a
 # later change of a default (in this package, or in an upgraded SB3) makes the runs it shapes stale.
 # Never edit the file: the runs made since a change would then be stale again, for nothing.

@@ -45,7 +45,7 @@ from benchmarks import compute as compute_axis
 from benchmarks import figures as draw
 from benchmarks import statistics
 from benchmarks.atomic import write_text
-from benchmarks.configs import TASKS
+from benchmarks.configs import TASKS, ConfigError
 from benchmarks.records import load_runs, runs_file
 
 # The methods the thesis names as CAI's rivals, and its two variants with a remedy.
@@ -569,11 +569,43 @@ def write_report(results: Path, figures: bool = True) -> Path:
     return path
 
 
-def main() -> None:
+def section(report: str, heading: str) -> str:
+    """The body of the report's section ``## heading`` (up to the next heading of that level or above),
+    without its figures, for a page that quotes it.
+
+    :raises ConfigError: when the report has no such section
+    """
+    lines = report.splitlines()
+    starts = [
+        number for number, line in enumerate(lines) if line.lstrip("#").strip() == heading and line.startswith("#")
+    ]
+    if not starts:
+        headings = [line.lstrip("#").strip() for line in lines if line.startswith("## ")]
+        raise ConfigError(f"section={heading!r}: not in the report; its sections are {headings}")
+    level = len(lines[starts[0]]) - len(lines[starts[0]].lstrip("#"))
+    body = []
+    for line in lines[starts[0] + 1 :]:
+        if line.startswith("#") and len(line) - len(line.lstrip("#")) <= level:
+            break
+        if not line.startswith("!["):
+            body.append(line)
+    return "\n".join(body).strip() + "\n"
+
+
+def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("results", type=Path, help="a results folder written by benchmarks.harness")
     parser.add_argument("--no-figures", action="store_true")
-    args = parser.parse_args()
+    parser.add_argument(
+        "--section", help="print this section of the folder's report.md as it stands (no new report is made)"
+    )
+    args = parser.parse_args(argv)
+    if args.section is not None:
+        try:
+            print(section((args.results / "report.md").read_text(), args.section), end="")
+        except (OSError, ConfigError) as error:
+            parser.exit(2, f"error: {error}\n")
+        return
     if not (runs_file(args.results).exists() or (args.results / "runs").is_dir()):
         parser.exit(2, f"error: {runs_file(args.results)} does not exist: run benchmarks.harness first\n")
     print(write_report(args.results, figures=not args.no_figures))

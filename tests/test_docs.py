@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pytest
 
+from benchmarks import generated
 from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -34,28 +35,22 @@ def test_the_example_runs(block, tmp_path, monkeypatch):
 
 
 GENERATED = [
-    pytest.param(page, arguments, block, id=f"{page.name}-{arguments or 'all'}")
+    pytest.param(module, arguments, block, id=f"{page.name}: python -m {module}{arguments}")
     for page in PAGES
-    for arguments, block in re.findall(
-        r"<!-- python -m experiments\.targets ?(.*?) -->\n(.*?)<!-- /", page.read_text(), flags=re.S
-    )
+    for module, arguments, block in generated.blocks(page.read_text())
 ]
 
 
-def test_the_readme_has_its_generated_tables():
-    assert {"README.md---matrix", "README.md---value-scales"} <= {table.id for table in GENERATED}
+def test_the_readme_and_the_method_pages_have_generated_tables():
+    ids = {table.id for table in GENERATED}
+    assert "README.md: python -m experiments.targets --matrix" in ids
+    assert any(i.startswith("README.md: python -m benchmarks.report benchmarks/results/thesis --section") for i in ids)
+    assert {i.split(":")[0] for i in ids} >= {"README.md", "cai.md", "adhdp.md", "wire_fitting.md", "benchmarks.md"}
 
 
-@pytest.mark.parametrize(("page", "arguments", "block"), GENERATED)
-def test_a_generated_table_is_what_its_command_prints_now(page, arguments, block, capsys):
-    """A table between ``<!-- python -m experiments.targets ARGS -->`` and the next ``<!-- /... -->`` has the rows
-    the command prints now, from the shipped files and the runs on file: a file's entry or a run changed without
-    the page following goes red. (The lines that are not table rows are the page's own words.)"""
-    from experiments import targets
-
-    targets.main(arguments.split())
-
-    def rows(text: str) -> list[str]:
-        return [line for line in text.splitlines() if line.startswith("|")]
-
-    assert rows(block) == rows(capsys.readouterr().out), f"{page.name}: python -m experiments.targets {arguments}"
+@pytest.mark.parametrize(("module", "arguments", "block"), GENERATED)
+def test_a_generated_block_is_what_its_command_prints_now(module, arguments, block):
+    """A block between ``<!-- generated: python -m MODULE ARGS -->`` and ``<!-- /generated -->`` holds what
+    the command prints now, from the shipped files and the records on file: a file's entry, a run or a report
+    changed without the page following goes red (``python -m benchmarks.generated`` fills them again)."""
+    assert block == generated.output(module, arguments), f"python -m {module}{arguments}"

@@ -459,3 +459,12 @@ def test_atomic_writes_give_the_file_the_mode_a_plain_open_would(tmp_path, umask
     assert json.loads(path.read_text()) == {"seed": 0}
     assert path.stat().st_mode & 0o777 == plain.stat().st_mode & 0o777 == 0o666 & ~umask
     assert [p.name for p in path.parent.iterdir()] == ["run.json"]
+
+
+def test_a_report_section_is_its_body_to_the_next_heading_of_its_level_without_figures():
+    text = "# Report\n\n## A\n\nx\n\n![figure](figures/a.png)\n\n### A1\n\ny\n\n## B\n\nz\n"
+    body = report.section(text, "A")
+    assert body.startswith("x\n") and "### A1\n\ny" in body
+    assert "png" not in body and "z" not in body
+    with pytest.raises(ConfigError, match="'C': not in the report; its sections are \\['A', 'B'\\]"):
+        report.section(text, "C")

@@ -38,7 +38,7 @@ class CAI(ThesisOffPolicyAlgorithm):
     The a the actor moves toward is the action executed, clipped to the action bounds (the default,
     the rule as written), or with ``improve_toward="sampled"`` the exploration sample before that clip:
     near a bound, clipped targets average inside it, so the actor's greedy action settles short of
-    the bound (docs/cai.md, "Tracking: the last tenth").
+    the bound (experiments/cai-tracking.md).
 
     Takes every keyword of :class:`~sb3_contcontrol.common.off_policy.ThesisOffPolicyAlgorithm`
     (exploration, delayed actor updates, thesis/replay mode) with its defaults; the most used are

@@ -9,7 +9,7 @@ every method
     [1e-5, 3e-3] (Adam); constant or decaying linearly to 0 (``lr_schedule``)
     γ = 1 - ``one_minus_gamma``, ``one_minus_gamma`` log-uniform in [0.005, 0.2]
     Gaussian exploration: σ (``exploration_std``) log-uniform in [0.03, 2], constant or decaying
-    linearly to 0 from there (``exploration_schedule``; studies before session 30: constant, in [0.03, 0.5]);
+    linearly to 0 from there (``exploration_schedule``; the earlier studies' trials: constant, in [0.03, 0.5]);
     ε-greedy instead: ``exploration_final_eps`` log-uniform in [0.001, 0.1] and
     ``exploration_fraction`` in [0.1, 1] (ε decays exponentially from 1)
     ``net_arch``: one of [32], [64], [128], [64, 64] (thesis mode) or [64, 64], [256, 256],
@@ -54,7 +54,7 @@ NET_ARCHS = {
 ACTIVATIONS = {"tanh": "Tanh", "relu": "ReLU"}  # names in torch.nn
 THESIS_NET_ARCHS = ("32", "64", "128", "64x64")
 REPLAY_NET_ARCHS = ("64x64", "256x256", "400x300")
-THESIS_CRITIC_NET_ARCHS = (*THESIS_NET_ARCHS, "128x128")  # CAI's state-value critic (docs/cai.md, session 32)
+THESIS_CRITIC_NET_ARCHS = (*THESIS_NET_ARCHS, "128x128")  # CAI's state-value critic (experiments/cai-obstacle.md)
 CRITIC_APART = ("cai", "cai-var")  # the algorithms whose critic the space sizes apart from the actor
 
 

@@ -37,10 +37,10 @@ ThesisTrackingObstacle-v0:
   n_timesteps: 100000
   gamma: 0.8754
   exploration_std: 0.2622
-  actor_learning_rate: lin_0.001  # trial 15's lin_2.955e-05 replaced (session 28): better on each of tuning seeds 101-106,
+  actor_learning_rate: lin_0.001  # trial 15's lin_2.955e-05 replaced: better on each of tuning seeds 101-106,
   # mean -1.441 against -1.731; python -m benchmarks.learning --methods CAI --mode replay --tasks ThesisTrackingObstacle-v0
   # --seeds 6 --first-seed 101 --jobs 2 --out experiments/results/cai-replay-obstacle-actor-rate.jsonl
-  # --set actor_learning_rate='"lin_0.001"', and the same with '"lin_2.955e-05"' (docs/cai.md)
+  # --set actor_learning_rate='"lin_0.001"', and the same with '"lin_2.955e-05"' (experiments/cai-obstacle.md)
   reward_scale: 2.005
   improve_toward: sampled
   policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"

@@ -10,7 +10,7 @@ ThesisTracking-v0:
   # The critic's half (gamma, learning_rate, reward_scale, ReLU units) is thesis-mode ADHDP's tracking entry
   # (study thesis__adhdp__ThesisTracking-v0, trial 22; adhdp.yml), outside CAI's space (a constant critic rate
   # beside a decaying actor rate). On tuning seeds 101-112 it scores -0.246 +- 0.009 against trial 34's
-  # own critic settings' -0.263 +- 0.027, better on 9 of 12 (session 24, docs/cai.md);
+  # own critic settings' -0.263 +- 0.027, better on 9 of 12 (experiments/cai-tracking.md);
   # python -m benchmarks.learning --methods CAI --tasks ThesisTracking-v0 --seeds 12 --first-seed 101 --jobs 2
   # --set gamma=0.9322 learning_rate=0.09674 reward_scale=0.1093 policy_kwargs='"dict(net_arch=[64], activation_fn=nn.ReLU)"'
   # --out experiments/results/cai-tracking-relu.jsonl (and the same without --set, the file before).
@@ -24,7 +24,7 @@ ThesisTracking-v0:
   learning_rate: 0.09674
   actor_learning_rate: lin_0.006973
   reward_scale: 0.1093
-  improve_toward: sampled  # added to trial 34 (of 48) on tuning seeds 100-108: -0.258 against -0.291 (docs/cai.md)
+  improve_toward: sampled  # added to trial 34 (of 48) on tuning seeds 100-108: -0.258 against -0.291 (experiments/cai-tracking.md)
   policy_kwargs: "dict(net_arch=[64], activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
