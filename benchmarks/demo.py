@@ -1,4 +1,4 @@
-"""The main job (``make demo``): reference controllers, then CAI learning two thesis tasks.
+"""A one-minute look (``make smoke``): reference controllers, then CAI learning two thesis tasks.
 
 Prints the reference controllers' scores on the three tasks, then trains CAI in thesis mode
 (online SGD, Gaussian exploration) on ThesisTracking-v0 and on ThesisCartPole-v0, and scores

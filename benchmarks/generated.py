@@ -34,6 +34,7 @@ def output(module: str, arguments: str, root: Path = ROOT) -> str:
     printed = io.StringIO()
     argv, cwd = sys.argv, os.getcwd()
     sys.argv = [module, *shlex.split(arguments)]
+    imported = sys.modules.pop(module, None)  # run as a script, beside the module a test may hold imported
     try:
         os.chdir(root)
         with contextlib.redirect_stdout(printed):
@@ -44,6 +45,8 @@ def output(module: str, arguments: str, root: Path = ROOT) -> str:
     finally:
         sys.argv = argv
         os.chdir(cwd)
+        if imported is not None:
+            sys.modules[module] = imported
     text = printed.getvalue()
     return text if text.endswith("\n") else text + "\n"
 

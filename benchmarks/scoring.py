@@ -12,7 +12,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 import sb3_contcontrol  # noqa: F401  (registers the environments)
-from sb3_contcontrol.envs import GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
+from sb3_contcontrol.envs import DetourPursuitPolicy, GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
 
 TRACKING_TASKS = ("ThesisTracking-v0", "ThesisTrackingObstacle-v0")
 CART_POLE_TASKS = ("ThesisCartPole-v0",)
@@ -165,3 +165,21 @@ class PeriodicEvaluation(BaseCallback):
     def _on_training_end(self) -> None:
         if not self.history or self.history[-1][0] != self.num_timesteps:
             self._evaluate()
+
+
+def references_table(n_episodes: int = 10) -> str:
+    """A markdown table of the reference controllers' scores on each thesis task, on the evaluation
+    episodes every benchmark scores on (seeds 10,000 and up), with detour pursuit on the obstacle task."""
+    lines = ["| task (unit) | controller | score |", "| --- | --- | --- |"]
+    for env_id in THESIS_TASKS:
+        policies = reference_policies(env_id)
+        if env_id == "ThesisTrackingObstacle-v0":
+            policies["detour pursuit"] = DetourPursuitPolicy(gym.make(env_id))
+        for name, policy in policies.items():
+            score = float(np.mean(evaluate(policy, env_id, n_episodes=n_episodes)))
+            lines.append(f"| {env_id} ({score_unit(env_id)}) | {name} | {score:.3f} |")
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    print(references_table(), end="")
