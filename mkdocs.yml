@@ -13,16 +13,19 @@ validation:
     absolute_links: warn
     unrecognized_links: warn
 nav:
-  - Home: index.md
+  - Getting started: index.md
+  - Thesis mode, replay mode and the presets: common.md
   - Methods:
       - Critic Actor Improvement: cai.md
       - ADHDP: adhdp.md
       - Wire Fitting: wire_fitting.md
       - Interpolating Actors: interpolating_actors.md
-      - What the methods share: common.md
   - Environments: environments.md
   - rl-zoo3 and Optuna: zoo.md
   - Benchmarks: benchmarks.md
+  - Reproducibility: reproducibility.md
+  - Performance: performance.md
+  - What is reconstructed: reconstructions.md
   - API reference: api.md
 plugins:
   - search

@@ -5,6 +5,8 @@
     python -m benchmarks.speed --rss 100000          # peak memory of a 100,000-step run of each
     python -m benchmarks.speed --profile CAI         # where one method's time goes
     python -m benchmarks.speed --evaluation          # the harness's evaluation: greedy_action against predict
+    python -m benchmarks.speed --out benchmarks/results/speed.json   # keep the measurement (under its mode)
+    python -m benchmarks.speed --table benchmarks/results/speed.json # its tables, as the docs show them
 
 Thesis mode: every method with its thesis-mode preset and one hidden layer of 64 units; DDPG
 as close to online learning as SB3's DDPG goes (batch size 1, buffer size 1, learning from the
@@ -20,6 +22,7 @@ rounds of a method's steps/s divided by the baseline's in the same round.
 
 import argparse
 import cProfile
+import json
 import pstats
 import resource
 import statistics
@@ -27,11 +30,15 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import torch as th
 from stable_baselines3 import DDPG, TD3
 
+from benchmarks.atomic import write_json
+from benchmarks.compute import commit
+from benchmarks.scoring import speed_probe
 from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates, InterpolatingActors, WireFitting
 
 NETS = {"thesis": [64], "replay": [64, 64]}
@@ -118,7 +125,7 @@ def evaluation_speed(names: list[str], env_id: str, rounds: int) -> None:
         print(f"| {name} | {slow:.0f} | {fast:.0f} | {slow / fast:.2f} |", flush=True)
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--env", default="ThesisCartPole-v0")
     parser.add_argument("--mode", default="thesis", choices=sorted(NETS))
@@ -128,7 +135,13 @@ def main() -> None:
     parser.add_argument("--rss", type=int, metavar="STEPS", help="instead: peak memory of a run of STEPS steps")
     parser.add_argument("--profile", metavar="METHOD", help="instead: profile one method (or the baseline)")
     parser.add_argument("--evaluation", action="store_true", help="instead: time the evaluation's greedy steps")
-    args = parser.parse_args()
+    parser.add_argument("--out", type=Path, help="keep the measurement in this JSON file, under its mode")
+    parser.add_argument("--table", type=Path, metavar="FILE", help="instead: print the tables of a file --out wrote")
+    args = parser.parse_args(argv)
+    if args.table is not None:
+        records = json.loads(args.table.read_text())
+        print("\n".join(table(record) for record in records.values()), end="")
+        return
     th.set_num_threads(1)
 
     unknown = sorted(set(args.methods or ()) - set(VARIANTS))
@@ -158,19 +171,48 @@ def main() -> None:
         return
 
     speeds: dict[str, list[float]] = {name: [] for name in names}
+    probe = speed_probe()
     for round_index in range(args.rounds):
         for name in names:
             speeds[name].append(steps_per_second(make_method(name, args.mode), args.env, args.steps))
         line = ", ".join(f"{name} {values[-1]:.0f}" for name, values in speeds.items())
         print(f"round {round_index + 1}: steps/s {line}", flush=True)
+    record = {
+        "env": args.env,
+        "mode": args.mode,
+        "net": NETS[args.mode],
+        "steps": args.steps,
+        "rounds": args.rounds,
+        "baseline": baseline(args.mode),
+        "date": time.strftime("%Y-%m-%d"),
+        "commit": commit(),
+        "speed_probe": [probe, speed_probe()],
+        "steps_per_second": speeds,
+    }
+    print()
+    print(table(record), end="")
+    if args.out is not None:
+        records = json.loads(args.out.read_text()) if args.out.exists() else {}
+        records[args.mode] = record
+        write_json(args.out, records)
 
-    base = speeds[baseline(args.mode)]
-    print(f"\n{args.env}, {args.mode} mode, net {NETS[args.mode]}, {args.steps} steps x {args.rounds} rounds")
-    print(f"| method | steps/s (median) | ratio to {baseline(args.mode)} (median of per-round ratios) |")
-    print("|---|---|---|")
-    for name, values in speeds.items():
+
+def table(record: dict[str, Any]) -> str:
+    """The throughput table of one measurement (``--out``'s record): each method's median steps/s and the
+    median over rounds of its ratio to the baseline's steps/s in the same round."""
+    base = record["steps_per_second"][record["baseline"]]
+    lines = [
+        f"{record['env']}, {record['mode']} mode, net {record['net']}, {record['steps']} steps x {record['rounds']} "
+        f"rounds; measured {record['date']} (commit {record['commit']}, speed_probe "
+        f"{min(record['speed_probe']):.3f} s)",
+        "",
+        f"| method | steps/s (median) | ratio to {record['baseline']} (median of per-round ratios) |",
+        "|---|---|---|",
+    ]
+    for name, values in record["steps_per_second"].items():
         ratios = [value / reference for value, reference in zip(values, base, strict=True)]
-        print(f"| {name} | {statistics.median(values):.0f} | {statistics.median(ratios):.2f} |")
+        lines.append(f"| {name} | {statistics.median(values):.0f} | {statistics.median(ratios):.2f} |")
+    return "\n".join(lines) + "\n"
 
 
 if __name__ == "__main__":

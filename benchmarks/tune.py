@@ -248,14 +248,12 @@ def _yaml_value(value: Any) -> str:
     return str(value)
 
 
-def apply_best(
-    mode: str, algo: str, task: str, trials: int | None = None, file: Path | None = None, folder: str | None = None
-) -> str:
-    """Write a finished study's best trial into the shipped file's entry for ``task`` (values to 4
-    significant digits), marked with the study; when the best trial is the queued shipped settings,
-    only the mark changes (the study kept them). The entry's other keys and comments stay. The mark's
-    command names ``trials``, by default the study's own count (its trials that did not fail, as
-    ``--max-total-trials`` counts them)."""
+def apply_best(mode: str, algo: str, task: str, file: Path | None = None, folder: str | None = None) -> str:
+    """Write a finished study's chosen trial (validated, or else its best) into the shipped file's entry
+    for ``task`` (values to 4 significant digits), marked in one comment line with the trial, the study,
+    its journal, the validation seeds and the research record's entry; when the chosen trial is the
+    queued shipped settings, or the file's own entry validated best, only the mark changes. The entry's
+    other keys and comments stay."""
     import optuna
 
     from sb3_contcontrol.zoo.config import config_file, policy_kwargs_text
@@ -265,7 +263,6 @@ def apply_best(
     path = journal(mode, algo, task, folder)
     storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
     study = optuna.load_study(study_name=f"{mode}__{algo}__{task}", storage=storage)
-    flags = tune_flags(mode, folder, study.user_attrs.get("pruner", "median"))
     best = study.best_trial
     validation = study.user_attrs.get("validation")
     if validation is not None:
@@ -274,48 +271,33 @@ def apply_best(
     lines = file.read_text().splitlines()
     start = lines.index(f"{task}:")
     end = next((i for i in range(start + 1, len(lines)) if not lines[i].strip()), len(lines))
-    marks = ("  # Tuned", "  # Study", "  # best of", "  # trial", "  # (trial", "  # Command", "  # Chosen")
+    # The one-line mark of an entry (and the marks' older, longer forms, which it replaces).
+    marks = (
+        "  # Tuned",
+        "  # Kept",
+        "  # Study",
+        "  # best of",
+        "  # trial",
+        "  # (trial",
+        "  # Command",
+        "  # Chosen",
+    )
     marks += ("  # (the top", "  # its search space", "  # one of its trials)")
     body = [line for line in lines[start + 1 : end] if not line.startswith(marks)]
-    if trials is None:
-        trials = sum(trial.state != optuna.trial.TrialState.FAIL for trial in study.trials)
-    shown = f"benchmarks/studies/{folder or mode}/{algo}__{task}.log"
-    command = f"python -m benchmarks.tune {flags} --algos {algo} --tasks {task} --trials {trials}"
-    if validation is not None:
-        seeds = " ".join(str(seed) for seed in validation["seeds"])
-        rule = "the most runs solved, then the best mean" if "solved" in validation else "the best mean"
-        chosen_by = [
-            f"  # Chosen by validation: the top trials trained again on tuning seeds {seeds}, {rule}",
-            f"  # (the top trial on seed 100 alone: {study.best_trial.number}); python -m benchmarks.tune --validate"
-            f" {validation['top']} --validation-seeds {seeds} {flags} --algos {algo} --tasks {task}",
-        ]
-    else:
-        chosen_by = []
+    shown = f"benchmarks/studies/{folder or mode}/{algo}__{task}.log.gz"
+    chosen_by = f", chosen on tuning seeds {_seed_range(validation['seeds'])}" if validation is not None else ""
+    record = "; experiments/optuna-studies.md"
     # The queued shipped trial is "kept" only while the file still holds it: an entry written since
     # (an earlier apply) is replaced by the trial's values like any other chosen trial's.
     still_shipped = best is not None and "shipped" in best.user_attrs and _holds(file, task, algo, mode, best.params)
+    source = f"study {study.study_name} ({shown})"
+    counted = sum(trial.state != optuna.trial.TrialState.FAIL for trial in study.trials)  # as --max-total-trials
     if best is None:  # the file's entry, not one of the study's trials, validated best
-        mark = [
-            f"  # Study {study.study_name} ({shown}), {len(study.trials)} trials: these settings (not",
-            "  # one of its trials) validated better than its top trials; kept as they are.",
-            *chosen_by,
-            f"  # Command: {command}",
-        ]
+        mark = f"  # Kept: these settings validated above the top trials of {source}{chosen_by}{record}"
     elif still_shipped:
-        mark = [
-            f"  # Study {study.study_name} ({shown}): its chosen trial of {len(study.trials)}",
-            f"  # (trial {best.number}) is these settings, queued first; kept as they are.",
-            *chosen_by,
-            f"  # Command: {command}",
-        ]
+        mark = f"  # Kept: trial {best.number} of {counted} of {source} is these settings{chosen_by}{record}"
     else:
-        first = " (the file's settings when the study began)" if "shipped" in best.user_attrs else ""
-        mark = [
-            f"  # Tuned: study {study.study_name} ({shown}),",
-            f"  # trial {best.number}{first} of {len(study.trials)}, tuning seed 100, values to 4 digits.",
-            *chosen_by,
-            f"  # Command: {command}",
-        ]
+        mark = f"  # Tuned: trial {best.number} of {counted} of {source}, values to 4 digits{chosen_by}{record}"
         values = convert_params(best.params)
         policy_kwargs = values.pop("policy_kwargs")
         index = {line.split(":")[0].strip(): i for i, line in enumerate(body) if line.startswith("  ") and not
@@ -329,7 +311,7 @@ def apply_best(
                 anchor = index.get("policy_kwargs", index.get("env_kwargs", len(body)))
                 body.insert(anchor, line)
                 index = {k: (i + 1 if i >= anchor else i) for k, i in index.items()}
-    lines[start + 1 : end] = mark + body
+    lines[start + 1 : end] = [mark, *body]
     text = "\n".join(lines) + "\n"
     tmp = file.with_suffix(".tmp")
     tmp.write_text(text)
@@ -338,6 +320,14 @@ def apply_best(
         return f"{file}: {task} kept (its settings validated best)"
     kept = " (the shipped settings, kept)" if still_shipped else ""
     return f"{file}: {task} <- trial {best.number} ({best.value:.1f}){kept}"
+
+
+def _seed_range(seeds: list[int]) -> str:
+    """``101-106`` for consecutive seeds, else the seeds listed."""
+    seeds = sorted(seeds)
+    if seeds == list(range(seeds[0], seeds[-1] + 1)) and len(seeds) > 2:
+        return f"{seeds[0]}-{seeds[-1]}"
+    return " ".join(str(seed) for seed in seeds)
 
 
 def _holds(file: Path, task: str, algo: str, mode: str, params: dict[str, Any]) -> bool:

@@ -182,8 +182,15 @@ def main(argv: list[str] | None = None) -> None:
                 print(f"| {task} | {method} | not run | | | |")
                 continue
             print(f"| {task} | {method} | " + " | ".join(verdict(method, task, runs, refs[task])) + " |")
-    for task, scores in refs.items():
-        print(f"{task}: " + ", ".join(f"{name} {score:.3f}" for name, score in scores.items()))
+    print()
+    print(
+        "References on the same episodes: "
+        + "; ".join(
+            f"{task}: " + ", ".join(f"{name} {score:.3f}" for name, score in scores.items())
+            for task, scores in refs.items()
+        )
+        + "."
+    )
 
 
 if __name__ == "__main__":

@@ -38,7 +38,7 @@ def test_tune_commands_keep_the_study_in_its_journal(tmp_path):
     assert apart[apart.index("--study-name") + 1] == "thesis__cai__ThesisTracking-v0"
 
 
-def test_apply_names_a_study_kept_apart_and_its_pruner_in_the_mark(tmp_path, monkeypatch):
+def test_apply_names_a_study_kept_apart_and_the_record_in_its_one_line_mark(tmp_path, monkeypatch):
     import shutil
 
     import optuna
@@ -62,8 +62,8 @@ def test_apply_names_a_study_kept_apart_and_its_pruner_in_the_mark(tmp_path, mon
     shutil.copy(config_file("cai"), file)
     tune.apply_best("thesis", "cai", task, file=file, folder="kept")
     text = file.read_text()
-    assert f"(benchmarks/studies/kept/cai__{task}.log)" in text
-    assert f"python -m benchmarks.tune --mode thesis --folder kept --pruner none --algos cai --tasks {task}" in text
+    assert f"of study thesis__cai__{task} (benchmarks/studies/kept/cai__{task}.log.gz)" in text
+    assert "experiments/optuna-studies.md" in text
 
 
 def test_tune_queues_the_shipped_settings_once_and_the_zoo_runs_them_first(tmp_path):
@@ -176,15 +176,15 @@ def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monke
     file = tmp_path / "cai.yml"
     shutil.copy(config_file("cai"), file)
     assert "trial 1" in tune.apply_best("thesis", "cai", "ThesisCartPole-v0", file=file)
-    # The mark's command names the study's own trial count, not a default.
-    assert "--tasks ThesisCartPole-v0 --trials 2\n" in file.read_text()
+    # The mark counts the trials that did not fail, as --max-total-trials does.
+    assert "  # Tuned: trial 1 of 2 of study thesis__cai__ThesisCartPole-v0 (" in file.read_text()
     entry = load_entry(file, "ThesisCartPole-v0")
     assert entry["learning_rate"] == "lin_0.01235" and entry["actor_learning_rate"] == "lin_0.006173"
     assert entry["gamma"] == 0.9797  # to 4 digits, which leaves 1 - γ two: the file still holds the trial
     assert tune._holds(file, "ThesisCartPole-v0", "cai", "thesis", trial.params)
     assert entry["policy_kwargs"] == "dict(net_arch=dict(pi=[128], vf=[128, 128]), activation_fn=nn.ReLU)"
     assert entry["env_kwargs"] == {"reward_mode": "survival"}  # what the trial does not set stays
-    assert "# Tuned: study thesis__cai__ThesisCartPole-v0" in file.read_text()
+    assert "(benchmarks/studies/thesis/cai__ThesisCartPole-v0.log.gz), values to 4 digits" in file.read_text()
     assert load_entry(file, "ThesisTracking-v0") == load_entry(config_file("cai"), "ThesisTracking-v0")
     model, _ = build_model("cai", "ThesisCartPole-v0", file)
     assert model.reward_scale == 3.0 and model.exploration_std == 0.2
@@ -192,13 +192,13 @@ def test_apply_writes_the_best_trial_into_the_entry_and_marks_it(tmp_path, monke
     # a file that still holds them only gets the mark.
     original = load_entry(config_file("cai"), "ThesisCartPole-v0")
     study.set_user_attr("validation", {"top": 1, "seeds": [101], "steps": 200, "means": {}, "chosen": 0})
-    assert "kept" not in tune.apply_best("thesis", "cai", "ThesisCartPole-v0", 24, file)
+    assert "kept" not in tune.apply_best("thesis", "cai", "ThesisCartPole-v0", file)
     entry = load_entry(file, "ThesisCartPole-v0")
     assert entry["learning_rate"] == original["learning_rate"] and entry["gamma"] == original["gamma"]
-    assert "trial 0 (the file's settings when the study began)" in file.read_text()
+    assert "  # Tuned: trial 0 of 2 of study thesis__cai__ThesisCartPole-v0" in file.read_text()
     shutil.copy(config_file("cai"), file)
-    assert "kept" in tune.apply_best("thesis", "cai", "ThesisCartPole-v0", 24, file)
-    assert load_entry(file, "ThesisCartPole-v0") == original and "kept as they are" in file.read_text()
+    assert "kept" in tune.apply_best("thesis", "cai", "ThesisCartPole-v0", file)
+    assert load_entry(file, "ThesisCartPole-v0") == original and "  # Kept: trial 0 of 2 of study" in file.read_text()
 
 
 def _empty_cai_tracking_study(tmp_path, monkeypatch, task="ThesisTracking-v0"):
@@ -255,13 +255,13 @@ def test_validation_trains_the_top_trials_on_other_tuning_seeds_and_apply_follow
         if fresh:
             shutil.copy(config_file("cai"), file)
         result = tune.validate("thesis", "cai", "ThesisTracking-v0", top=2, seeds=[101], steps=200)
-        tune.apply_best("thesis", "cai", "ThesisTracking-v0", 24, file)
+        tune.apply_best("thesis", "cai", "ThesisTracking-v0", file)
         return result[0], load_entry(file, "ThesisTracking-v0")["learning_rate"], file.read_text()
 
     chosen, rate, text = validate_with({0: -3.0, 1: -2.0, "shipped": -4.0})
-    assert chosen == 1 and rate == 1e-05 and "Chosen by validation" in text  # a float, also when small (1.0e-05)
+    assert chosen == 1 and rate == 1e-05 and "chosen on tuning seeds 101;" in text  # a float, also when small (1.0e-05)
     chosen, rate, text = validate_with({0: -3.0, 1: -2.0, "shipped": -1.0})
-    assert chosen == "shipped" and rate == shipped_rate and "validated better than its top trials" in text
+    assert chosen == "shipped" and rate == shipped_rate and "validated above the top trials" in text
     chosen, rate, text = validate_with({0: -3.0, 1: -2.0, "shipped": -4.0}, fresh=False)  # over the "kept" mark
     assert chosen == 1 and rate == 1e-05 and "kept" not in text.split("ThesisTrackingObstacle-v0:")[0]
 

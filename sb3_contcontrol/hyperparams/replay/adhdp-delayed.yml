@@ -12,7 +12,7 @@ ThesisTracking-v0:
   n_timesteps: 100000
   gamma: 0.95
   exploration_std: 0.1
-  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (docs/adhdp.md), tracking
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (experiments/adhdp-ladder.md), tracking
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
@@ -26,7 +26,7 @@ ThesisTrackingObstacle-v0:
   n_timesteps: 100000
   gamma: 0.95
   exploration_std: 0.1
-  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (docs/adhdp.md), tracking
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (experiments/adhdp-ladder.md), tracking
 
 ThesisCartPole-v0:
   policy: MlpPolicy
@@ -40,7 +40,7 @@ ThesisCartPole-v0:
   n_timesteps: 100000
   gamma: 0.99
   exploration_std: 0.3
-  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (docs/adhdp.md), tracking
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (experiments/adhdp-ladder.md), tracking
   env_kwargs:
     reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps
 
@@ -56,7 +56,7 @@ Pendulum-v1:
   n_timesteps: 50000
   gamma: 0.95
   exploration_std: 0.2
-  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (docs/adhdp.md), tracking
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (experiments/adhdp-ladder.md), tracking
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
@@ -70,4 +70,4 @@ MountainCarContinuous-v0:
   n_timesteps: 100000
   gamma: 0.99
   exploration_std: 0.5
-  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (docs/adhdp.md), tracking
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (experiments/adhdp-ladder.md), tracking

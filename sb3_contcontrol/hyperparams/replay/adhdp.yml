@@ -1,11 +1,7 @@
 # Replay mode (SB3's replay buffer, Adam, Polyak targets): ADHDP (adhdp; adhdp-delayed.yml is the delayed version). The tracking entry is tuned (marked), the others untuned defaults; rl-zoo3's format. Every entry pins one-step targets (n_steps: 1), the suite's setting.
 
 ThesisTracking-v0:
-  # Tuned: study replay__adhdp__ThesisTracking-v0 (benchmarks/studies/replay/adhdp__ThesisTracking-v0.log),
-  # trial 13 of 17, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
-  # (the top trial on seed 100 alone: 13); python -m benchmarks.tune --validate 2 --validation-seeds 101 102 103 --mode replay --algos adhdp --tasks ThesisTracking-v0
-  # Command: python -m benchmarks.tune --mode replay --algos adhdp --tasks ThesisTracking-v0 --trials 16
+  # Tuned: trial 13 of 16 of study replay__adhdp__ThesisTracking-v0 (benchmarks/studies/replay/adhdp__ThesisTracking-v0.log.gz), values to 4 digits, chosen on tuning seeds 101-103; experiments/adhdp-ladder.md
   policy: MlpPolicy
   n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: lin_0.002165
@@ -31,7 +27,7 @@ ThesisTrackingObstacle-v0:
   n_timesteps: 100000
   gamma: 0.95
   exploration_std: 0.1
-  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (docs/adhdp.md), tracking
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (experiments/adhdp-ladder.md), tracking
 
 ThesisCartPole-v0:
   policy: MlpPolicy
@@ -44,7 +40,7 @@ ThesisCartPole-v0:
   n_timesteps: 100000
   gamma: 0.99
   exploration_std: 0.3
-  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (docs/adhdp.md), tracking
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (experiments/adhdp-ladder.md), tracking
   env_kwargs:
     reward_mode: survival  # +1 a step: the zoo's evaluations (and Optuna) then see balanced steps
 
@@ -59,7 +55,7 @@ Pendulum-v1:
   n_timesteps: 50000
   gamma: 0.95
   exploration_std: 0.2
-  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (docs/adhdp.md), tracking
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (experiments/adhdp-ladder.md), tracking
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
@@ -72,4 +68,4 @@ MountainCarContinuous-v0:
   n_timesteps: 100000
   gamma: 0.99
   exploration_std: 0.5
-  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (docs/adhdp.md), tracking
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"  # ReLU hidden units: the ladder (experiments/adhdp-ladder.md), tracking

@@ -1,11 +1,7 @@
 # Replay mode (SB3's replay buffer, Adam, Polyak targets): Critic Actor Improvement (cai; cai-var.yml is CACLA+Var). The tracking and obstacle entries are tuned (marked), the others untuned defaults; rl-zoo3's format. Every entry pins one-step targets (n_steps: 1), the suite's setting.
 
 ThesisTracking-v0:
-  # Tuned: study replay__cai__ThesisTracking-v0 (benchmarks/studies/replay/cai__ThesisTracking-v0.log),
-  # trial 15 of 16, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
-  # (the top trial on seed 100 alone: 15); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode replay --algos cai --tasks ThesisTracking-v0
-  # Command: python -m benchmarks.tune --mode replay --algos cai --tasks ThesisTracking-v0 --trials 16
+  # Tuned: trial 15 of 16 of study replay__cai__ThesisTracking-v0 (benchmarks/studies/replay/cai__ThesisTracking-v0.log.gz), values to 4 digits, chosen on tuning seeds 101-103; experiments/cai-tracking.md
   policy: MlpPolicy
   n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: lin_0.002179
@@ -22,11 +18,7 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
-  # Tuned: study replay__cai__ThesisTrackingObstacle-v0 (benchmarks/studies/replay/cai__ThesisTrackingObstacle-v0.log),
-  # trial 15 of 16, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
-  # (the top trial on seed 100 alone: 14); python -m benchmarks.tune --validate 2 --validation-seeds 101 102 103 --mode replay --algos cai --tasks ThesisTrackingObstacle-v0
-  # Command: python -m benchmarks.tune --mode replay --algos cai --tasks ThesisTrackingObstacle-v0 --trials 16
+  # Tuned: trial 15 of 16 of study replay__cai__ThesisTrackingObstacle-v0 (benchmarks/studies/replay/cai__ThesisTrackingObstacle-v0.log.gz), values to 4 digits, chosen on tuning seeds 101-103; experiments/cai-obstacle.md
   policy: MlpPolicy
   n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
   learning_rate: lin_0.001629
@@ -37,10 +29,7 @@ ThesisTrackingObstacle-v0:
   n_timesteps: 100000
   gamma: 0.8754
   exploration_std: 0.2622
-  actor_learning_rate: lin_0.001  # trial 15's lin_2.955e-05 replaced: better on each of tuning seeds 101-106,
-  # mean -1.441 against -1.731; python -m benchmarks.learning --methods CAI --mode replay --tasks ThesisTrackingObstacle-v0
-  # --seeds 6 --first-seed 101 --jobs 2 --out experiments/results/cai-replay-obstacle-actor-rate.jsonl
-  # --set actor_learning_rate='"lin_0.001"', and the same with '"lin_2.955e-05"' (experiments/cai-obstacle.md)
+  actor_learning_rate: lin_0.001  # in place of trial 15's, chosen on tuning seeds 101-106 (experiments/cai-obstacle.md)
   reward_scale: 2.005
   improve_toward: sampled
   policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"

@@ -2,7 +2,7 @@
 
 ThesisTracking-v0:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000
@@ -16,7 +16,7 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000
@@ -30,7 +30,7 @@ ThesisTrackingObstacle-v0:
 
 ThesisCartPole-v0:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000
@@ -46,7 +46,7 @@ ThesisCartPole-v0:
 
 Pendulum-v1:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000
@@ -60,7 +60,7 @@ Pendulum-v1:
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   learning_rate: 0.001
   buffer_size: 100000

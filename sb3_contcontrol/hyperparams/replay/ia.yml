@@ -2,7 +2,7 @@
 
 ThesisTracking-v0:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -15,7 +15,7 @@ ThesisTracking-v0:
 
 ThesisTrackingObstacle-v0:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -28,7 +28,7 @@ ThesisTrackingObstacle-v0:
 
 ThesisCartPole-v0:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -43,7 +43,7 @@ ThesisCartPole-v0:
 
 Pendulum-v1:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64
@@ -56,7 +56,7 @@ Pendulum-v1:
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   learning_rate: 0.001
   buffer_size: 100000
   batch_size: 64

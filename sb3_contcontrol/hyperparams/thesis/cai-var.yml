@@ -1,10 +1,8 @@
 # Thesis mode (online SGD, one update per step, no replay, no target networks): CACLA+Var (cai-var).
-# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see docs/benchmarks.md).
+# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see experiments/optuna-studies.md).
 
 ThesisTracking-v0:
-  # Tuned: study thesis__cai-var__ThesisTracking-v0 (benchmarks/studies/thesis/cai-var__ThesisTracking-v0.log),
-  # best of 24 trials (trial 19), tuning seed 100, values to 4 digits.
-  # Command: python -m benchmarks.tune --mode thesis --algos cai-var --tasks ThesisTracking-v0 --trials 24
+  # Tuned: trial 19 of 24 of study thesis__cai-var__ThesisTracking-v0 (benchmarks/studies/thesis/cai-var__ThesisTracking-v0.log.gz), values to 4 digits; experiments/optuna-studies.md
   policy: MlpPolicy
   variance: true  # CACLA+Var
   online: true
@@ -20,11 +18,7 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64])"
 
 ThesisTrackingObstacle-v0:
-  # Tuned: study thesis__cai-var__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis-critic-size/cai-var__ThesisTrackingObstacle-v0.log),
-  # trial 29 of 48, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
-  # (the top trial on seed 100 alone: 29); python -m benchmarks.tune --validate 5 --validation-seeds 101 102 103 104 105 106 --mode thesis --folder thesis-critic-size --pruner none --algos cai-var --tasks ThesisTrackingObstacle-v0
-  # Command: python -m benchmarks.tune --mode thesis --folder thesis-critic-size --pruner none --algos cai-var --tasks ThesisTrackingObstacle-v0 --trials 48
+  # Tuned: trial 29 of 48 of study thesis__cai-var__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis-critic-size/cai-var__ThesisTrackingObstacle-v0.log.gz), values to 4 digits, chosen on tuning seeds 101-106; experiments/cai-obstacle.md
   policy: MlpPolicy
   variance: true  # CACLA+Var
   online: true
@@ -41,15 +35,7 @@ ThesisTrackingObstacle-v0:
   policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
-  # Study thesis__cai-var__ThesisCartPole-v0 (benchmarks/studies/thesis/cai-var__ThesisCartPole-v0.log): its chosen trial of 25
-  # (trial 3) is these settings, queued first; kept as they are.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106 107 108 109 110 111 112, the most runs solved, then the best mean
-  # (the top trial on seed 100 alone: 3); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 107 108 109 110 111 112 --mode thesis --algos cai-var --tasks ThesisCartPole-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos cai-var --tasks ThesisCartPole-v0 --trials 24
-  # Since changed: the rates decay linearly to 0 (lin_0.01 for 0.01), so that the policy found by
-  # mid-run is kept to the end; 12 of 12 solved on tuning seeds 101-112 against 11 of 12 for the
-  # constant rate (python -m benchmarks.learning --methods CAI-var --tasks ThesisCartPole-v0 --seeds 12
-  # --first-seed 101 --set learning_rate='"lin_0.01"' --out experiments/results/cai-var-cartpole-decay.jsonl).
+  # Kept: trial 3 of 24 of study thesis__cai-var__ThesisCartPole-v0 (benchmarks/studies/thesis/cai-var__ThesisCartPole-v0.log.gz) is these settings, chosen on tuning seeds 101-112; experiments/optuna-studies.md (with changes beside the study: see there)
   policy: MlpPolicy
   variance: true  # CACLA+Var
   online: true

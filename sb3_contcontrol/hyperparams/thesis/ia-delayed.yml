@@ -1,14 +1,10 @@
 # Thesis mode (online SGD, one update per step, no replay, no target networks): Interpolating Actors delayed (ia-delayed).
-# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see docs/benchmarks.md).
+# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see experiments/optuna-studies.md).
 
 ThesisTracking-v0:
-  # Study thesis__ia-delayed__ThesisTracking-v0 (benchmarks/studies/thesis/ia-delayed__ThesisTracking-v0.log), 25 trials: these settings (outside
-  # its search space) validated better than its top trials; kept as they are.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
-  # (the top trial on seed 100 alone: 23); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos ia-delayed --tasks ThesisTracking-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos ia-delayed --tasks ThesisTracking-v0 --trials 24
+  # Kept: these settings validated above the top trials of study thesis__ia-delayed__ThesisTracking-v0 (benchmarks/studies/thesis/ia-delayed__ThesisTracking-v0.log.gz), chosen on tuning seeds 101-103; experiments/interpolating-actors.md
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
@@ -21,11 +17,7 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64], interpolation_points=3, weight_function='exp')"
 
 ThesisTrackingObstacle-v0:
-  # Tuned: study thesis__ia-delayed__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis-sigma-schedule/ia-delayed__ThesisTrackingObstacle-v0.log),
-  # trial 44 of 48, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
-  # (the top trial on seed 100 alone: 45); python -m benchmarks.tune --validate 5 --validation-seeds 101 102 103 104 105 106 --mode thesis --folder thesis-sigma-schedule --pruner none --algos ia-delayed --tasks ThesisTrackingObstacle-v0
-  # Command: python -m benchmarks.tune --mode thesis --folder thesis-sigma-schedule --pruner none --algos ia-delayed --tasks ThesisTrackingObstacle-v0 --trials 48
+  # Tuned: trial 44 of 48 of study thesis__ia-delayed__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis-sigma-schedule/ia-delayed__ThesisTrackingObstacle-v0.log.gz), values to 4 digits, chosen on tuning seeds 101-106; experiments/interpolating-actors.md
   policy: MlpPolicy
   actor_rule: gradient
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
@@ -41,11 +33,9 @@ ThesisTrackingObstacle-v0:
   policy_kwargs: "dict(net_arch=[128], interpolation_points=2, weight_function='exp', activation_fn=nn.Tanh)"
 
 ThesisCartPole-v0:
-  # Study thesis__ia-delayed__ThesisCartPole-v0 (benchmarks/studies/thesis/ia-delayed__ThesisCartPole-v0.log): its chosen trial of 24
-  # (trial 0) is these settings, queued first; kept as they are.
-  # Command: python -m benchmarks.tune --mode thesis --algos ia-delayed --tasks ThesisCartPole-v0 --trials 24
+  # Kept: trial 0 of 24 of study thesis__ia-delayed__ThesisCartPole-v0 (benchmarks/studies/thesis/ia-delayed__ThesisCartPole-v0.log.gz) is these settings; experiments/interpolating-actors.md
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
@@ -61,7 +51,7 @@ ThesisCartPole-v0:
 
 Pendulum-v1:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0
@@ -75,7 +65,7 @@ Pendulum-v1:
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   actor_update_probability: delayed  # the thesis's delayed actor updates, 1 - p(t)
   online: true
   learning_starts: 0

@@ -1,12 +1,8 @@
 # Thesis mode (online SGD, one update per step, no replay, no target networks): Interpolating Actors (ia; ia-delayed.yml is the delayed version).
-# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see docs/benchmarks.md).
+# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see experiments/optuna-studies.md).
 
 ThesisTracking-v0:
-  # Tuned: study thesis__ia__ThesisTracking-v0 (benchmarks/studies/thesis/ia__ThesisTracking-v0.log),
-  # trial 24 of 25, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103, the best mean
-  # (the top trial on seed 100 alone: 24); python -m benchmarks.tune --validate 3 --validation-seeds 101 102 103 --mode thesis --algos ia --tasks ThesisTracking-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos ia --tasks ThesisTracking-v0 --trials 24
+  # Tuned: trial 24 of 24 of study thesis__ia__ThesisTracking-v0 (benchmarks/studies/thesis/ia__ThesisTracking-v0.log.gz), values to 4 digits, chosen on tuning seeds 101-103; experiments/interpolating-actors.md
   policy: MlpPolicy
   actor_rule: gradient
   online: true
@@ -21,11 +17,7 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[32], interpolation_points=5, weight_function='square')"
 
 ThesisTrackingObstacle-v0:
-  # Tuned: study thesis__ia__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/ia__ThesisTrackingObstacle-v0.log),
-  # trial 47 of 48, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
-  # (the top trial on seed 100 alone: 43); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos ia --tasks ThesisTrackingObstacle-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos ia --tasks ThesisTrackingObstacle-v0 --trials 48
+  # Tuned: trial 47 of 48 of study thesis__ia__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis/ia__ThesisTrackingObstacle-v0.log.gz), values to 4 digits, chosen on tuning seeds 101-106; experiments/interpolating-actors.md
   policy: MlpPolicy
   actor_rule: gradient
   online: true
@@ -40,11 +32,9 @@ ThesisTrackingObstacle-v0:
   policy_kwargs: "dict(net_arch=[32], interpolation_points=5, weight_function='exp', activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
-  # Study thesis__ia__ThesisCartPole-v0 (benchmarks/studies/thesis/ia__ThesisCartPole-v0.log): its chosen trial of 25
-  # (trial 0) is these settings, queued first; kept as they are.
-  # Command: python -m benchmarks.tune --mode thesis --algos ia --tasks ThesisCartPole-v0 --trials 24
+  # Kept: trial 0 of 24 of study thesis__ia__ThesisCartPole-v0 (benchmarks/studies/thesis/ia__ThesisCartPole-v0.log.gz) is these settings; experiments/interpolating-actors.md
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   online: true
   learning_starts: 0
   tau: null
@@ -59,7 +49,7 @@ ThesisCartPole-v0:
 
 Pendulum-v1:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   online: true
   learning_starts: 0
   tau: null
@@ -72,7 +62,7 @@ Pendulum-v1:
 
 MountainCarContinuous-v0:
   policy: MlpPolicy
-  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is now eq. 3.6's gradient)
+  actor_rule: normalized  # eq. 3.7, the thesis's rule (the class's default is eq. 3.6's gradient)
   online: true
   learning_starts: 0
   tau: null

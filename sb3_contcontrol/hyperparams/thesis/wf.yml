@@ -1,12 +1,8 @@
 # Thesis mode (online SGD, one update per step, no replay, no target networks): Wire Fitting (wf).
-# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see docs/benchmarks.md).
+# rl-zoo3's hyperparameter format; tuned values are marked, the rest are untuned defaults (see experiments/optuna-studies.md).
 
 ThesisTracking-v0:
-  # Tuned: study thesis__wf__ThesisTracking-v0 (benchmarks/studies/thesis/wf__ThesisTracking-v0.log),
-  # trial 46 of 48, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
-  # (the top trial on seed 100 alone: 46); python -m benchmarks.tune --validate 4 --validation-seeds 101 102 103 104 105 106 --mode thesis --algos wf --tasks ThesisTracking-v0
-  # Command: python -m benchmarks.tune --mode thesis --algos wf --tasks ThesisTracking-v0 --trials 48
+  # Tuned: trial 46 of 48 of study thesis__wf__ThesisTracking-v0 (benchmarks/studies/thesis/wf__ThesisTracking-v0.log.gz), values to 4 digits, chosen on tuning seeds 101-106; experiments/wire-fitting-stabilisers.md
   policy: MlpPolicy
   online: true
   learning_starts: 0
@@ -21,11 +17,7 @@ ThesisTracking-v0:
   policy_kwargs: "dict(net_arch=[64], n_wires=9, smoothing=0.001568, relative_smoothing=False, activation_fn=nn.ReLU)"
 
 ThesisTrackingObstacle-v0:
-  # Tuned: study thesis__wf__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis-sigma-schedule/wf__ThesisTrackingObstacle-v0.log),
-  # trial 47 of 48, tuning seed 100, values to 4 digits.
-  # Chosen by validation: the top trials trained again on tuning seeds 101 102 103 104 105 106, the best mean
-  # (the top trial on seed 100 alone: 1); python -m benchmarks.tune --validate 5 --validation-seeds 101 102 103 104 105 106 --mode thesis --folder thesis-sigma-schedule --pruner none --algos wf --tasks ThesisTrackingObstacle-v0
-  # Command: python -m benchmarks.tune --mode thesis --folder thesis-sigma-schedule --pruner none --algos wf --tasks ThesisTrackingObstacle-v0 --trials 48
+  # Tuned: trial 47 of 48 of study thesis__wf__ThesisTrackingObstacle-v0 (benchmarks/studies/thesis-sigma-schedule/wf__ThesisTrackingObstacle-v0.log.gz), values to 4 digits, chosen on tuning seeds 101-106; experiments/wire-fitting-stabilisers.md
   policy: MlpPolicy
   online: true
   learning_starts: 0
@@ -40,9 +32,7 @@ ThesisTrackingObstacle-v0:
   policy_kwargs: "dict(net_arch=[64], n_wires=5, smoothing=0.09057, relative_smoothing=False, activation_fn=nn.ReLU)"
 
 ThesisCartPole-v0:
-  # Tuned: study thesis__wf__ThesisCartPole-v0 (benchmarks/studies/thesis/wf__ThesisCartPole-v0.log),
-  # trial 6 of 24, tuning seed 100, values to 4 digits.
-  # Command: python -m benchmarks.tune --mode thesis --algos wf --tasks ThesisCartPole-v0 --trials 24
+  # Tuned: trial 6 of 24 of study thesis__wf__ThesisCartPole-v0 (benchmarks/studies/thesis/wf__ThesisCartPole-v0.log.gz), values to 4 digits; experiments/wire-fitting-stabilisers.md
   policy: MlpPolicy
   online: true
   learning_starts: 0
