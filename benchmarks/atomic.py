@@ -34,16 +34,6 @@ def _write(path: Path, write: Callable[[str], None]) -> None:
             os.remove(temporary)
 
 
-def write_text(path: Path, text: str) -> None:
-    def write(temporary: str) -> None:
-        with open(temporary, "w") as stream:
-            stream.write(text)
-            stream.flush()
-            os.fsync(stream.fileno())
-
-    _write(path, write)
-
-
 def write_bytes(path: Path, data: bytes) -> None:
     def write(temporary: str) -> None:
         with open(temporary, "wb") as stream:
@@ -52,6 +42,10 @@ def write_bytes(path: Path, data: bytes) -> None:
             os.fsync(stream.fileno())
 
     _write(path, write)
+
+
+def write_text(path: Path, text: str) -> None:
+    write_bytes(path, text.encode())
 
 
 def write_json(path: Path, data: Any) -> None:

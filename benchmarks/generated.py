@@ -1,4 +1,5 @@
-"""The generated blocks of the user docs: every number in README.md and docs/ comes from a command.
+"""The generated blocks of the pages: every number in README.md and docs/ comes from a command, and the
+research record's pages (experiments/) quote their current tables the same way.
 
     python -m benchmarks.generated           # fill every block with what its command prints now
     python -m benchmarks.generated --check   # exit 1, naming the blocks, when one differs
@@ -26,7 +27,8 @@ BLOCK = re.compile(r"(<!-- generated: python -m (\S+)(.*?) -->\n)(.*?)(<!-- /gen
 
 
 def pages(root: Path = ROOT) -> list[Path]:
-    return [root / "README.md", *sorted((root / "docs").glob("*.md"))]
+    """The pages with generated blocks: README.md, the docs and the research record's pages."""
+    return [root / "README.md", *sorted((root / "docs").glob("*.md")), *sorted((root / "experiments").glob("*.md"))]
 
 
 def output(module: str, arguments: str, root: Path = ROOT) -> str:

@@ -90,15 +90,6 @@ def command(
     ]  # fmt: skip
 
 
-def tune_flags(mode: str, folder: str | None, pruner: str) -> str:
-    """The flags of ``python -m benchmarks.tune`` that name a study's journal and its pruning."""
-    return (
-        f"--mode {mode}"
-        + (f" --folder {folder}" if folder else "")
-        + (f" --pruner {pruner}" if pruner != "median" else "")
-    )
-
-
 def open_study(path: Path, mode: str, algo: str, task: str) -> Any:
     """The study ``MODE__ALGO__TASK`` in the journal at ``path``, created when it is not there yet."""
     import optuna

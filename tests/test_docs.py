@@ -35,17 +35,18 @@ def test_the_example_runs(block, tmp_path, monkeypatch):
 
 
 GENERATED = [
-    pytest.param(module, arguments, block, id=f"{page.name}: python -m {module}{arguments}")
-    for page in PAGES
+    pytest.param(module, arguments, block, id=f"{page.parent.name}/{page.name}: python -m {module}{arguments}")
+    for page in generated.pages()
     for module, arguments, block in generated.blocks(page.read_text())
 ]
 
 
 def test_the_readme_and_the_method_pages_have_generated_tables():
-    ids = {table.id for table in GENERATED}
+    ids = {table.id.split("/", 1)[1] for table in GENERATED}
     assert "README.md: python -m experiments.targets --matrix" in ids
     assert any(i.startswith("README.md: python -m benchmarks.report benchmarks/results/thesis --section") for i in ids)
-    assert {i.split(":")[0] for i in ids} >= {"README.md", "cai.md", "adhdp.md", "wire_fitting.md", "benchmarks.md"}
+    pages = {i.split(":")[0] for i in ids}
+    assert pages >= {"README.md", "cai.md", "adhdp.md", "wire_fitting.md", "benchmarks.md", "learning-targets.md"}
 
 
 @pytest.mark.parametrize(("module", "arguments", "block"), GENERATED)

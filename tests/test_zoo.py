@@ -106,28 +106,10 @@ def test_the_zoo_trains_and_enjoys_with_one_torch_thread_unless_told(in_tmp, mon
     zoo("train", "--algo", "cai", "--env", "ThesisCartPole-v0", "-n", 100, "--eval-freq", -1)
     monkeypatch.setattr(th, "set_num_threads", lambda n: seen.append(n))
     monkeypatch.setattr(th.cuda, "is_available", lambda: False)
-    zoo(
-        script,
-        "--algo",
-        "cai",
-        "--env",
-        "ThesisCartPole-v0",
-        "-n",
-        100,
-        *(["--eval-freq", -1] if script == "train" else ["--no-render"]),
-    )
-    zoo(
-        script,
-        "--algo",
-        "cai",
-        "--env",
-        "ThesisCartPole-v0",
-        "-n",
-        100,
-        "--num-threads",
-        2,
-        *(["--eval-freq", -1] if script == "train" else ["--no-render"]),
-    )
+    run = [script, "--algo", "cai", "--env", "ThesisCartPole-v0", "-n", 100]
+    run += ["--eval-freq", -1] if script == "train" else ["--no-render"]
+    zoo(*run)
+    zoo(*run, "--num-threads", 2)
     assert seen == [1, 2]
 
 
