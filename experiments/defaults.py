@@ -229,7 +229,7 @@ def table(records: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--classes", nargs="+", default=list(CLASSES), choices=[*CLASSES, *REFERENCES])
     parser.add_argument("--seeds", type=int, default=5, help="seeds FIRST .. FIRST + N - 1")
@@ -238,7 +238,11 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--out", type=Path, default=RESULTS / "defaults-cartpole.jsonl")
     parser.add_argument("--curve-every", type=int, default=0, help="score the greedy policy every N steps (0: never)")
-    args = parser.parse_args()
+    parser.add_argument("--table", action="store_true", help="only print the table of the runs in --out; run nothing")
+    args = parser.parse_args(argv)
+    if args.table:
+        print(table(load(args.out)))
+        return
     if args.curve_every < 0:
         parser.error(f"--curve-every={args.curve_every} is out of range: expected 0 (off) or a number of steps > 0")
 

@@ -83,6 +83,18 @@ def test_defaults_plans_each_candidate_apart_and_tables_only_the_defaults():
     assert row == "| CAI | 2 | 600 | 600 ± 400 | 1000, 200 |"
 
 
+def test_defaults_table_prints_the_runs_on_file_and_runs_nothing(tmp_path, monkeypatch, capsys):
+    from experiments import defaults
+
+    out = tmp_path / "runs.jsonl"
+    record = {"class": "CAI", "seed": 0, "final_score": 1000.0, "overrides": {}}  # saved without a digest
+    out.write_text(json.dumps(record) + "\n")
+    monkeypatch.setattr(defaults, "run", lambda *args: pytest.fail("--table ran a run"))
+    defaults.main(["--table", "--out", str(out)])
+    row = next(line for line in capsys.readouterr().out.splitlines() if line.startswith("| CAI"))
+    assert row == "| CAI (no digest) | 1 | 1000 | 1000 ± 0 | 1000 |"
+
+
 def test_defaults_runs_a_class_again_after_its_default_changed_and_tables_the_runs_apart(monkeypatch, request):
     from benchmarks import configs
     from experiments import defaults
