@@ -44,8 +44,6 @@ def divergence_check() -> Any:
     from stable_baselines3.common.callbacks import BaseCallback
 
     class DivergenceCheck(BaseCallback):
-        """Stops a run whose actions turn NaN or infinite (SB3 would go on silently)."""
-
         def _on_step(self) -> bool:
             actions = self.locals.get("actions")
             if actions is not None and not np.all(np.isfinite(actions)):
