@@ -121,9 +121,23 @@ SUITES: dict[str, Suite] = {
 }
 
 
+# The evaluation episodes: tuning (Optuna's trials, the grids, validation) and the older suites score on
+# the episodes seeded 10,000 and up; the protocols' reports score on those seeded 20,000 and up, which
+# no tuning has seen (benchmarks.protocols).
+TUNING_EPISODES = 10_000
+HELD_OUT_EPISODES = 20_000
+_PROTOCOL_DEFAULTS: dict[str, Any] = {"eval_seed": TUNING_EPISODES, "final_episodes": None, "point": None}
+
+
 @dataclass(frozen=True)
 class RunSpec:
-    """One run of the grid: a method (with its exploration and mode) on a task with a seed."""
+    """One run of the grid: a method (with its exploration and mode) on a task with a seed.
+
+    It is scored greedily on ``eval_episodes`` episodes seeded from ``eval_seed`` every ``eval_every``
+    steps, and at the end on ``final_episodes`` (None: ``eval_episodes``). ``point`` names a point of a
+    protocol's grid (``benchmarks.protocols``), None for a suite's run; ``config_file`` is the file the
+    entry was read from.
+    """
 
     method: str
     exploration: str | None
@@ -135,6 +149,9 @@ class RunSpec:
     eval_episodes: int
     config_file: str
     hyperparams: dict[str, Any] = field(hash=False, compare=False)
+    eval_seed: int = TUNING_EPISODES
+    final_episodes: int | None = None
+    point: str | None = None
 
     @property
     def label(self) -> str:
@@ -143,7 +160,16 @@ class RunSpec:
 
     @property
     def run_id(self) -> str:
-        return f"{self.task}/{self.label.replace(' ', '__')}__seed{self.seed}"
+        point = f"__{self.point}" if self.point else ""
+        return f"{self.task}/{self.label.replace(' ', '__')}{point}__seed{self.seed}"
+
+    @property
+    def config(self) -> Path:
+        """The hyperparameter file the run's model is built from (its entry is ``hyperparams``)."""
+        path = Path(self.config_file)
+        if path.is_absolute():
+            return path
+        return next((root / path for root in (HYPERPARAMS.parent.parent, Path.cwd()) if (root / path).exists()), path)
 
     def overrides(self) -> dict[str, Any]:
         """What the run gives its constructor beyond the defaults: its entry, and for a thesis method
@@ -157,6 +183,9 @@ class RunSpec:
         """Changes when anything that shapes the run changes: a changed config is run again, and so is a
         run whose method's constructor defaults changed (:func:`changed_defaults`)."""
         data = asdict(self)
+        for name, default in _PROTOCOL_DEFAULTS.items():  # runs made before these fields keep their fingerprints
+            if data[name] == default:
+                del data[name]
         changed = reaching_defaults(self.method, self.overrides())
         if changed:
             data["changed_defaults"] = changed

@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from benchmarks.atomic import write_json
-from benchmarks.configs import TASKS, ConfigError, RunSpec, build_grid
+from benchmarks.configs import TASKS, TUNING_EPISODES, ConfigError, RunSpec, build_grid
 from benchmarks.models import divergence_check, make_model, validate
 from benchmarks.records import by_id, load_runs, save_run
 
@@ -67,7 +67,16 @@ def execute_run(spec: RunSpec, results: str, sitting: str) -> dict[str, Any]:
         "failed": None,
     }
     start = time.perf_counter()
-    evaluation = PeriodicEvaluation(spec.task, eval_every=spec.eval_every, n_episodes=spec.eval_episodes)
+    if spec.point is not None or spec.final_episodes is not None or spec.eval_seed != TUNING_EPISODES:
+        record.update(point=spec.point, eval_seed=spec.eval_seed, final_episodes=spec.final_episodes)
+    evaluation = PeriodicEvaluation(
+        spec.task,
+        eval_every=spec.eval_every,
+        n_episodes=spec.eval_episodes,
+        seed=spec.eval_seed,
+        final_episodes=spec.final_episodes,
+        total_steps=spec.steps,
+    )
     model = None
     try:
         model = make_model(spec, tensorboard_log=str(Path(results) / "tensorboard"))  # the zoo adds the task
@@ -107,8 +116,12 @@ def finished(runs: dict[str, dict[str, Any]], spec: RunSpec) -> bool:
     return runs.get(spec.run_id, {}).get("fingerprint") == spec.fingerprint()
 
 
-def write_references(results: Path, tasks: Iterable[str], episodes: int = 10) -> None:
-    """The reference controllers' scores (random; greedy pursuit or LQR), once per task."""
+def write_references(
+    results: Path, tasks: Iterable[str], episodes: int = 10, seed: int = TUNING_EPISODES, bounds: bool = False
+) -> None:
+    """The reference controllers' scores, once per task, on the episodes the runs are scored on: ``episodes``
+    seeded from ``seed``. ``bounds``: also the best controllers (planned pursuit, detour pursuit), which the
+    protocols normalise by; the suites keep the spec's two (random; greedy pursuit or LQR)."""
     from benchmarks.scoring import evaluate, reference_policies
 
     path = results / "references.json"
@@ -116,8 +129,8 @@ def write_references(results: Path, tasks: Iterable[str], episodes: int = 10) ->
     for task in tasks:
         if task not in references:
             references[task] = {
-                name: float(np.mean(evaluate(policy, task, n_episodes=episodes)))
-                for name, policy in reference_policies(task).items()
+                name: float(np.mean(evaluate(policy, task, n_episodes=episodes, seed=seed)))
+                for name, policy in reference_policies(task, bounds).items()
             }
     write_json(path, references)
 

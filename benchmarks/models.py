@@ -6,11 +6,11 @@ from typing import Any
 
 import numpy as np
 
-from benchmarks.configs import RunSpec, config_path, zoo_algo
+from benchmarks.configs import RunSpec, zoo_algo
 
 
 def make_model(spec: RunSpec, tensorboard_log: str | None = None, seed: int | None = None) -> Any:
-    """The model of one run: its entry (as read from the shipped file when the grid was built) and
+    """The model of one run: its entry (as read from its file, ``spec.config``, when the grid was built) and
     the grid's exploration, turned into a model by rl-zoo3's own code, as ``python -m
     sb3_contcontrol.zoo train`` does it (:func:`sb3_contcontrol.zoo.build_model`). The zoo's
     ``normalize`` (VecNormalize) works: evaluation normalises observations with the run's frozen
@@ -20,7 +20,7 @@ def make_model(spec: RunSpec, tensorboard_log: str | None = None, seed: int | No
     model, _ = build_model(
         zoo_algo(spec.method),
         spec.task,
-        config_path(spec.method, spec.mode),
+        spec.config,
         seed=spec.seed if seed is None else seed,
         hyperparams=spec.overrides(),
         n_timesteps=spec.steps,

@@ -12,7 +12,13 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 import sb3_contcontrol  # noqa: F401  (registers the environments)
-from sb3_contcontrol.envs import DetourPursuitPolicy, GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
+from sb3_contcontrol.envs import (
+    DetourPursuitPolicy,
+    GreedyPursuitPolicy,
+    LinearCartPolePolicy,
+    PlannedPursuitPolicy,
+    RandomPolicy,
+)
 
 TRACKING_TASKS = ("ThesisTracking-v0", "ThesisTrackingObstacle-v0")
 CART_POLE_TASKS = ("ThesisCartPole-v0",)
@@ -61,12 +67,26 @@ def evaluate(policy: Any, env_id: str, n_episodes: int = 10, seed: int = 10_000)
     return np.array(scores)
 
 
-def reference_policies(env_id: str) -> dict[str, Any]:
-    """The reference controllers the spec reports beside learned scores, by name."""
+# The controller each task's normalised score puts at 1 in the protocols' reports (0 is the random policy).
+UPPER_REFERENCES = {
+    "ThesisTracking-v0": "planned pursuit",
+    "ThesisTrackingObstacle-v0": "planned pursuit",
+    "ThesisCartPole-v0": "linear (LQR)",
+}
+
+
+def reference_policies(env_id: str, bounds: bool = False) -> dict[str, Any]:
+    """The reference controllers reported beside learned scores, by name: the spec's (random; greedy pursuit on
+    the tracking tasks, the LQR controller on the cart pole) and, with ``bounds``, the best this project has
+    written (detour pursuit on the obstacle; planned pursuit on both tracking tasks, ``UPPER_REFERENCES``)."""
     env = gym.make(env_id)
     policies: dict[str, Any] = {"random": RandomPolicy(env.action_space, seed=0)}
     if env_id in TRACKING_TASKS:
         policies["greedy pursuit"] = GreedyPursuitPolicy(env)
+        if bounds and env_id == "ThesisTrackingObstacle-v0":
+            policies["detour pursuit"] = DetourPursuitPolicy(env)
+        if bounds:
+            policies["planned pursuit"] = PlannedPursuitPolicy(env)
     elif env_id in CART_POLE_TASKS:
         policies["linear (LQR)"] = LinearCartPolePolicy(env)
     return policies
@@ -124,13 +144,28 @@ class PeriodicEvaluation(BaseCallback):
     :param eval_every: steps between evaluations
     :param n_episodes: evaluation episodes each time
     :param seed: first evaluation seed
+    :param final_episodes: evaluation episodes of the last evaluation, at ``total_steps`` (None: ``n_episodes``);
+        the first ``n_episodes`` of them are the earlier evaluations' episodes
+    :param total_steps: the run's budget, needed with ``final_episodes``
     """
 
-    def __init__(self, env_id: str, eval_every: int, n_episodes: int = 10, seed: int = 10_000) -> None:
+    def __init__(
+        self,
+        env_id: str,
+        eval_every: int,
+        n_episodes: int = 10,
+        seed: int = 10_000,
+        final_episodes: int | None = None,
+        total_steps: int | None = None,
+    ) -> None:
         super().__init__()
+        if final_episodes is not None and (final_episodes < 1 or total_steps is None):
+            raise ValueError(f"final_episodes={final_episodes!r}: expected a count >= 1, with total_steps given")
         self.env_id = env_id
         self.eval_every = eval_every
         self.n_episodes = n_episodes
+        self.final_episodes = final_episodes
+        self.total_steps = total_steps
         self.eval_seed = seed
         self.history: list[tuple[int, float, list[float]]] = []
         self.cpu_seconds: list[float] = []
@@ -146,7 +181,9 @@ class PeriodicEvaluation(BaseCallback):
     def _evaluate(self) -> None:
         start, cpu_start = time.perf_counter(), time.process_time()
         self.cpu_seconds.append(cpu_start - self._cpu_start - self._eval_cpu)
-        scores = evaluate(self.model, self.env_id, self.n_episodes, self.eval_seed)
+        final = self.final_episodes is not None and self.num_timesteps >= self.total_steps
+        episodes = self.final_episodes if final else self.n_episodes
+        scores = evaluate(self.model, self.env_id, episodes, self.eval_seed)
         self.history.append((self.num_timesteps, float(np.mean(scores)), scores.tolist()))
         self.logger.record("eval/score", float(np.mean(scores)))
         self.seconds += time.perf_counter() - start

@@ -76,8 +76,17 @@ def task_estimates(values: np.ndarray) -> dict[str, tuple[float, float, float]]:
     }
 
 
+# The controllers a normalised score puts at 1 where a results folder has them (the protocols' folders,
+# ``benchmarks.scoring.UPPER_REFERENCES``); else the folder's one controller besides random.
+UPPER_NAMES = ("planned pursuit", "linear (LQR)")
+
+
 def reference_score(references: dict[str, float]) -> float | None:
-    """A task's reference controller's score (greedy pursuit, the LQR controller): the one not random."""
+    """A task's upper reference: planned pursuit or the LQR controller where recorded, else the one
+    controller not random (greedy pursuit in the suites' folders)."""
+    for name in UPPER_NAMES:
+        if name in references:
+            return references[name]
     others = [value for name, value in references.items() if name != "random"]
     return others[0] if others else None
 

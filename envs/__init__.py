@@ -7,7 +7,14 @@ Importing this module (which ``import sb3_contcontrol`` does) registers
 import gymnasium as gym
 
 from .cart_pole import SurvivalReward, ThesisCartPoleEnv
-from .reference import DetourPursuitPolicy, GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy, cart_pole_lqr_gains
+from .reference import (
+    DetourPursuitPolicy,
+    GreedyPursuitPolicy,
+    LinearCartPolePolicy,
+    PlannedPursuitPolicy,
+    RandomPolicy,
+    cart_pole_lqr_gains,
+)
 from .tracking import THESIS_OBSTACLE, ThesisTrackingEnv, ThesisTrackingObstacleEnv
 from .wrappers import ScaleReward
 
@@ -16,6 +23,7 @@ __all__ = [
     "DetourPursuitPolicy",
     "GreedyPursuitPolicy",
     "LinearCartPolePolicy",
+    "PlannedPursuitPolicy",
     "RandomPolicy",
     "ScaleReward",
     "SurvivalReward",

@@ -167,6 +167,39 @@ class DetourPursuitPolicy(GreedyPursuitPolicy):
         return self._action(np.array(moves))
 
 
+class PlannedPursuitPolicy(DetourPursuitPolicy):
+    """The best tracking controller this project has: detour pursuit's waypoints (the target's next
+    position, or round the wall the first corner of the shortest path) reached with per-axis moves.
+
+    The agent may move up to ``max_step`` along each axis at once, so the move that brings it
+    closest to a point is that point's offset clipped to ``[-max_step, max_step]`` per axis, which
+    is longer than greedy pursuit's move along the straight line whenever the line is not diagonal.
+    A per-axis move that would end inside the wall (the env would cancel it) falls back to the
+    straight move toward the waypoint, which the visibility graph keeps out of the wall. On the
+    plain task this is the one-step optimal move; the benchmarks use it as the tasks' upper
+    reference (normalised score 1).
+
+    :param env: a tracking environment (or a wrapper of one), with or without the wall
+    :param margin: how far outside the wall's corners the path turns
+    """
+
+    def _act(self, observations: np.ndarray) -> np.ndarray:
+        agents, next_targets = self._positions(observations)
+        if self.obstacle is None:
+            waypoints = next_targets
+        else:
+            waypoints = np.array([self._waypoint(a, g) for a, g in zip(agents, next_targets, strict=True)])
+        offsets = waypoints - agents
+        moves = np.clip(offsets, -self.max_step, self.max_step)
+        if self.obstacle is not None:
+            x_min, x_max, y_min, y_max = self.obstacle
+            ends = agents + moves
+            inside = (x_min < ends[:, 0]) & (ends[:, 0] < x_max) & (y_min < ends[:, 1]) & (ends[:, 1] < y_max)
+            if inside.any():
+                moves[inside] = self._action(offsets[inside]) * self.max_step
+        return moves / self.max_step
+
+
 def cart_pole_lqr_gains(
     env: ThesisCartPoleEnv,
     state_cost: tuple[float, float, float, float] = (1.0, 1.0, 10.0, 1.0),

@@ -200,7 +200,8 @@ def test_a_changed_constructor_default_makes_the_saved_runs_stale(tmp_path, monk
     from dataclasses import asdict
 
     spec = _saved_run_with_frozen_defaults(tmp_path, monkeypatch)
-    plain = hashlib.sha256(json.dumps(asdict(spec), sort_keys=True, default=str).encode()).hexdigest()[:16]
+    before = {k: v for k, v in asdict(spec).items() if k not in ("eval_seed", "final_episodes", "point")}
+    plain = hashlib.sha256(json.dumps(before, sort_keys=True, default=str).encode()).hexdigest()[:16]
     assert spec.fingerprint() == plain and harness.finished(records.by_id(tmp_path), spec)
 
     assert name not in spec.overrides()

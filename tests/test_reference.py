@@ -7,7 +7,13 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 
 import sb3_contcontrol  # noqa: F401
-from sb3_contcontrol.envs import DetourPursuitPolicy, GreedyPursuitPolicy, LinearCartPolePolicy, RandomPolicy
+from sb3_contcontrol.envs import (
+    DetourPursuitPolicy,
+    GreedyPursuitPolicy,
+    LinearCartPolePolicy,
+    PlannedPursuitPolicy,
+    RandomPolicy,
+)
 
 
 def mean_reward_per_step(env_id, make_policy, seeds):
@@ -56,6 +62,58 @@ def test_detour_pursuit_goes_round_the_wall():
     action = detour.predict(base._observation())[0]
     assert abs(action[0]) == pytest.approx(1.0) and action[0] < 0  # the nearer end, at x = 4
     assert greedy.predict(base._observation())[0][1] > 0.9  # straight at the wall
+
+
+def test_planned_pursuit_move_is_the_closest_reachable_point():
+    """On the plain task its move ends nearest the target's next position of all moves allowed."""
+    env = gym.make("ThesisTracking-v0")
+    planned, greedy = PlannedPursuitPolicy(env), GreedyPursuitPolicy(env)
+    base = env.unwrapped
+    rng = np.random.default_rng(0)
+    candidates = rng.uniform(-1, 1, size=(2000, 2))
+    for seed in range(20):
+        env.reset(seed=seed)
+        observation = base._observation()
+        agent, next_target = greedy._positions(observation[None].astype(np.float64))
+        best = planned.predict(observation)[0].astype(np.float64)
+        distance = np.linalg.norm(agent[0] + base.max_step * best - next_target[0])
+        others = np.linalg.norm(agent[0] + base.max_step * candidates - next_target[0], axis=1)
+        assert distance <= others.min() + 1e-6
+        straight = np.linalg.norm(agent[0] + base.max_step * greedy.predict(observation)[0] - next_target[0])
+        assert distance <= straight + 1e-6
+
+
+@pytest.mark.parametrize("env_id", ["ThesisTracking-v0", "ThesisTrackingObstacle-v0"])
+def test_planned_pursuit_beats_the_pursuit_heuristics_and_never_hits_the_wall(env_id):
+    env = gym.make(env_id)
+    planned = PlannedPursuitPolicy(env)
+    blocked = 0
+    for seed in range(5):
+        observation, _ = env.reset(seed=seed)
+        done = False
+        while not done:
+            observation, _, terminated, truncated, info = env.step(planned.predict(observation)[0])
+            blocked += info["blocked"]
+            done = terminated or truncated
+    assert blocked == 0
+    seeds = range(20)
+    score = mean_reward_per_step(env_id, PlannedPursuitPolicy, seeds)
+    assert score > mean_reward_per_step(env_id, DetourPursuitPolicy, seeds) + 0.005
+    assert score > mean_reward_per_step(env_id, GreedyPursuitPolicy, seeds) + 0.005
+
+
+def test_planned_pursuit_moves_straight_where_a_per_axis_move_would_enter_the_wall():
+    """Seeds 57, 165 and 187 are the episodes of the first 200 where the per-axis move toward a corner
+    of the detour ends inside the wall; without the straight fallback the env cancels those moves."""
+    env = gym.make("ThesisTrackingObstacle-v0")
+    planned = PlannedPursuitPolicy(env)
+    for seed in (57, 165, 187):
+        observation, _ = env.reset(seed=seed)
+        done = False
+        while not done:
+            observation, _, terminated, truncated, info = env.step(planned.predict(observation)[0])
+            assert not info["blocked"], f"seed {seed}: a move into the wall"
+            done = terminated or truncated
 
 
 def test_detour_pursuit_is_greedy_pursuit_without_a_wall():

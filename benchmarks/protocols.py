@@ -1,0 +1,246 @@
+"""The fair benchmark's protocols: each row chosen on tuning seeds and tuning episodes, then scored on
+evaluation seeds 0-9 and on held-out episodes that no tuning has seen.
+
+    python -m benchmarks.protocols as-ran --jobs 2                       # grid, choice, evaluation
+    python -m benchmarks.protocols as-ran --stage grid --tasks ThesisCartPole-v0
+    python -m benchmarks.protocols as-ran --stage choose                 # writes RESULTS/chosen.json
+    python -m benchmarks.report benchmarks/results/as-ran                # the report of what is recorded
+
+``as-ran``: the thesis's variants as the thesis ran them, with its own choices and none of this
+project's (``benchmarks/hyperparams/as-ran/``: thesis mode, σ = 0.1 fixed or ε decaying from 1 to
+0.01, constant rates, ADHDP's linear actor output, Interpolating Actors' eq. 3.7, Wire Fitting's
+Q-learning target, one-step targets), beside SB3's DDPG and TD3. Every row gets a grid of the same
+size, ``GRID_SIZE`` points (``GRIDS``): its rates and reward scale, or DDPG's and TD3's learning
+rate and target rate. Each point is one run of the task's full budget on each tuning seed
+(``TUNING_SEEDS``), scored greedily at its end on the tuning episodes (seeded from 10,000); the
+point with the best mean is the row's choice (``RESULTS/chosen.json``). The chosen rows then run on
+seeds 0-9, evaluated every tenth of the run on 20 held-out episodes and at the end on 100 (seeded
+from 20,000), as are the reference controllers (``RESULTS/references.json``): random (0), the
+best controller this project has (1: planned pursuit on the tracking tasks, the LQR controller on
+the cart pole), greedy and detour pursuit as named rows.
+
+Runs are the harness's (``benchmarks.harness.run_grid``): one process each, resumable, recorded in
+``RESULTS/grid/runs.jsonl`` (the grid) and ``RESULTS/runs.jsonl`` (the evaluation). The tasks are
+done one after the other, each to its evaluation, so a stopped command leaves whole tasks behind it.
+"""
+
+import argparse
+import itertools
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from benchmarks.atomic import write_json
+from benchmarks.configs import (
+    BASELINES,
+    HELD_OUT_EPISODES,
+    THESIS_METHODS,
+    THESIS_TASKS,
+    TUNING_EPISODES,
+    ConfigError,
+    RunSpec,
+    select,
+)
+from benchmarks.records import load_runs
+from sb3_contcontrol.zoo.config import load_yaml, shown
+
+HYPERPARAMS = Path(__file__).parent / "hyperparams"
+RESULTS = Path(__file__).parent / "results"
+PROTOCOLS = ("as-ran",)
+TUNING_SEEDS = (100,)
+EVALUATION_SEEDS = tuple(range(10))
+CURVE_EPISODES, FINAL_EPISODES, TUNING_EPISODE_COUNT = 20, 100, 10
+EXPLORATIONS = ("gaussian", "epsilon_greedy")
+AS_RAN_BASELINES = ("DDPG", "TD3")
+
+# The grids, by kind of row: every row has GRID_SIZE points, the product of its axes.
+GRIDS: dict[str, dict[str, list[float]]] = {
+    "actor and critic": {  # ADHDP, IA and CAI, plain and delayed or with the variance
+        "learning_rate": [0.01, 0.1],
+        "actor_learning_rate": [0.001, 0.01],
+        "reward_scale": [0.1, 1.0],
+    },
+    "one network": {"learning_rate": [0.003, 0.01, 0.03, 0.1], "reward_scale": [0.1, 1.0]},  # Wire Fitting
+    "baseline": {"learning_rate": [1e-4, 3e-4, 1e-3, 3e-3], "tau": [0.005, 0.02]},  # DDPG, TD3
+}
+GRID_SIZE = 8
+
+
+def grid_kind(method: str) -> str:
+    """Which of ``GRIDS`` a method's rows search."""
+    if method in BASELINES:
+        return "baseline"
+    return "one network" if method == "WF" else "actor and critic"
+
+
+def grid_points(method: str) -> dict[str, dict[str, float]]:
+    """The grid of a method's rows, as {point name: values}, ``p0`` .. ``p7`` in the axes' order."""
+    axes = GRIDS[grid_kind(method)]
+    combos = itertools.product(*axes.values())
+    return {f"p{i}": dict(zip(axes, values, strict=True)) for i, values in enumerate(combos)}
+
+
+def rows(methods: tuple[str, ...]) -> list[tuple[str, str | None, str | None]]:
+    """The protocol's rows, (method, exploration, mode): each thesis variant with both explorations in
+    thesis mode, then the baselines."""
+    found: list[tuple[str, str | None, str | None]] = []
+    for method in methods:
+        if method in BASELINES:
+            found.append((method, None, None))
+        else:
+            found += [(method, exploration, "thesis") for exploration in EXPLORATIONS]
+    return found
+
+
+def protocol_file(protocol: str, method: str) -> Path:
+    """A method's file of the protocol (``benchmarks/hyperparams/PROTOCOL/{thesis,baselines}/ALGO.yml``)."""
+    if method in BASELINES:
+        return HYPERPARAMS / protocol / "baselines" / f"{BASELINES[method]}.yml"
+    return HYPERPARAMS / protocol / "thesis" / f"{THESIS_METHODS[method]}.yml"
+
+
+def label(method: str, exploration: str | None, mode: str | None) -> str:
+    return " ".join(part for part in (method, exploration, mode) if part)
+
+
+def _spec(
+    protocol: str,
+    row: tuple[str, str | None, str | None],
+    task: str,
+    seed: int,
+    values: dict[str, Any],
+    **evaluation: Any,
+) -> RunSpec:
+    method, exploration, mode = row
+    path = protocol_file(protocol, method)
+    entries = load_yaml(path)
+    if task not in entries:
+        raise ConfigError(f"{shown(path)}: no entry for task {task!r}")
+    entry = {**entries[task], **values}
+    steps = int(entry["n_timesteps"])
+    return RunSpec(
+        method=method,
+        exploration=exploration,
+        mode=mode,
+        task=task,
+        seed=seed,
+        steps=steps,
+        config_file=shown(path),
+        hyperparams=entry,
+        **{"eval_every": steps // 10, **evaluation},
+    )
+
+
+def grid_specs(protocol: str, task: str, methods: tuple[str, ...]) -> list[RunSpec]:
+    """The grid's runs on one task: every row's every point on every tuning seed, each scored once, at its end,
+    on the tuning episodes."""
+    specs = []
+    for row in rows(methods):
+        for name, values in grid_points(row[0]).items():
+            for seed in TUNING_SEEDS:
+                steps = int(load_yaml(protocol_file(protocol, row[0]))[task]["n_timesteps"])
+                specs.append(
+                    _spec(
+                        protocol, row, task, seed, values, eval_every=steps, eval_episodes=TUNING_EPISODE_COUNT,
+                        eval_seed=TUNING_EPISODES, point=name,
+                    )
+                )  # fmt: skip
+    return specs
+
+
+def grid_score(run: dict[str, Any]) -> float:
+    """A grid run's score for the choice: its final score on the tuning episodes; a diverged run scores -inf."""
+    return -np.inf if run["failed"] or run["final_score"] is None else float(run["final_score"])
+
+
+def choose(protocol: str, task: str, methods: tuple[str, ...], results: Path) -> dict[str, Any]:
+    """Each row's point with the best mean grid score over the tuning seeds (ties: the first point), for
+    the rows whose grid is complete on ``task``; merged into ``RESULTS/chosen.json``."""
+    recorded = {run["run_id"]: run for run in load_runs(results / "grid")}
+    path = results / "chosen.json"
+    chosen = json.loads(path.read_text()) if path.exists() else {}
+    for row in rows(methods):
+        specs = [spec for spec in grid_specs(protocol, task, (row[0],)) if spec.exploration == row[1]]
+        runs = [recorded.get(spec.run_id) for spec in specs]
+        if any(run is None or run["fingerprint"] != spec.fingerprint() for run, spec in zip(runs, specs, strict=True)):
+            continue
+        means = {
+            name: float(np.mean([grid_score(run) for run in runs if run["point"] == name]))
+            for name in grid_points(row[0])
+        }
+        best = max(means, key=lambda name: (means[name], -int(name[1:])))
+        chosen.setdefault(task, {})[label(*row)] = {
+            "point": best,
+            "values": grid_points(row[0])[best],
+            "tuning_seeds": list(TUNING_SEEDS),
+            "means": {name: (None if np.isinf(mean) else mean) for name, mean in means.items()},
+        }
+    write_json(path, chosen)
+    return chosen
+
+
+def evaluation_specs(protocol: str, task: str, methods: tuple[str, ...], results: Path) -> list[RunSpec]:
+    """The chosen rows' runs on the evaluation seeds, scored on held-out episodes; rows not chosen yet are
+    left out."""
+    path = results / "chosen.json"
+    chosen = (json.loads(path.read_text()) if path.exists() else {}).get(task, {})
+    specs = []
+    for row in rows(methods):
+        if label(*row) not in chosen:
+            continue
+        values = chosen[label(*row)]["values"]
+        for seed in EVALUATION_SEEDS:
+            specs.append(
+                _spec(
+                    protocol, row, task, seed, values, eval_episodes=CURVE_EPISODES, eval_seed=HELD_OUT_EPISODES,
+                    final_episodes=FINAL_EPISODES,
+                )
+            )  # fmt: skip
+    return specs
+
+
+def run(
+    protocol: str, stage: str, tasks: tuple[str, ...], methods: tuple[str, ...], results: Path, jobs: int | None
+) -> None:
+    """Do ``stage`` (grid, choose, evaluate, or all three) of ``protocol`` for ``tasks``, one task after another."""
+    from benchmarks.harness import run_grid, write_references
+    from benchmarks.report import write_report
+
+    for task in tasks:
+        if stage in ("grid", "all"):
+            run_grid(grid_specs(protocol, task, methods), results / "grid", jobs, max_slowdown=1.5)
+        if stage in ("choose", "all"):
+            choose(protocol, task, methods, results)
+        if stage in ("evaluate", "all"):
+            write_references(results, [task], episodes=FINAL_EPISODES, seed=HELD_OUT_EPISODES, bounds=True)
+            specs = evaluation_specs(protocol, task, methods, results)
+            if specs:
+                run_grid(specs, results, jobs, max_slowdown=1.5)
+    if stage in ("evaluate", "all") and load_runs(results):
+        print(f"report: {write_report(results)}")
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("protocol", choices=PROTOCOLS)
+    parser.add_argument("--stage", default="all", choices=["grid", "choose", "evaluate", "all"])
+    parser.add_argument("--tasks", nargs="+", default=None, help="a subset of the thesis's tasks, in this order")
+    parser.add_argument("--methods", nargs="+", default=None, help="a subset of the rows' methods")
+    parser.add_argument(
+        "--results", type=Path, default=None, help="results folder (default: benchmarks/results/PROTOCOL)"
+    )
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="runs at once")
+    args = parser.parse_args(argv)
+    try:
+        tasks = select(args.tasks, THESIS_TASKS, "task")
+        methods = select(args.methods, (*THESIS_METHODS, *AS_RAN_BASELINES), "method")
+        run(args.protocol, args.stage, tasks, methods, args.results or RESULTS / args.protocol, args.jobs)
+    except ConfigError as error:
+        parser.exit(2, f"error: {error}\n")
+
+
+if __name__ == "__main__":
+    main()
