@@ -45,7 +45,7 @@ from benchmarks import compute as compute_axis
 from benchmarks import figures as draw
 from benchmarks import statistics
 from benchmarks.atomic import write_text
-from benchmarks.configs import TASKS, ConfigError
+from benchmarks.configs import TASKS, TUNING_EPISODES, ConfigError
 from benchmarks.records import load_runs, runs_file
 
 # The methods the thesis names as CAI's rivals, and its two variants with a remedy.
@@ -129,13 +129,17 @@ def summarize_method(runs: list[dict[str, Any]], level: float, seconds_per_step:
     good = [run for run in runs if not run["failed"]]
     scores = np.array([run["final_score"] for run in good], dtype=float)
     areas = np.array([curve_area(run["curve"]) for run in good if run["curve"]], dtype=float)
-    reached = [steps_to_level(run["curve"], level) for run in good]
-    cpu_reached = [cpu_seconds_to_level(run["curve"], level) for run in good]
-    cpu_reached = [seconds for seconds in cpu_reached if seconds is not None]
+    # Every seed counts in the time to the level: a diverged run, or one that never got there, as never (inf).
+    reached = [None if run["failed"] else steps_to_level(run["curve"], level) for run in runs]
+    cpu_reached = [
+        np.inf if step is None else cpu_seconds_to_level(run["curve"], level)
+        for run, step in zip(runs, reached, strict=True)
+    ]
+    cpu_reached = [seconds for seconds in cpu_reached if seconds is not None]  # a record without CPU-seconds
     speeds = [run["steps_per_second"] for run in runs if run.get("steps_per_second")]
     probes = [probe for probe in map(run_probe, runs) if probe is not None]
     ratios = [ratio for ratio in (measured_over_model(run, seconds_per_step) for run in runs) if ratio is not None]
-    to_level = [step for step in reached if step is not None]
+    to_level = [np.inf if step is None else step for step in reached]
     summary: dict[str, Any] = {
         "seeds": len(runs),
         "failed": len(runs) - len(good),
@@ -143,9 +147,11 @@ def summarize_method(runs: list[dict[str, Any]], level: float, seconds_per_step:
         "steps_per_second": float(np.median(speeds)) if speeds else None,
         "probe": float(np.median(probes)) if probes else None,
         "reached": sum(step is not None for step in reached),
-        "steps_to_level": float(np.median(to_level)) if to_level else None,
-        "cpu_to_level": float(np.median(cpu_reached)) if cpu_reached else None,
-        "axis_to_level": float(np.median(to_level)) * seconds_per_step if to_level and seconds_per_step else None,
+        "steps_to_level": _finite_median(to_level),
+        "cpu_to_level": _finite_median(cpu_reached),
+        "axis_to_level": _finite_median(to_level) * seconds_per_step
+        if _finite_median(to_level) is not None and seconds_per_step
+        else None,
         "measured_over_model": float(np.median(ratios)) if ratios else None,
     }
     if len(good):
@@ -159,6 +165,15 @@ def summarize_method(runs: list[dict[str, Any]], level: float, seconds_per_step:
             area_std=float(areas.std(ddof=1)) if len(areas) > 1 else 0.0,
         )
     return summary
+
+
+def _finite_median(values: list[float]) -> float | None:
+    """The median over all seeds, a seed that never reached the level counting as infinite: None when
+    there are none, or when half or more never reached it (the median is then never)."""
+    if not values:
+        return None
+    median = float(np.median(values))
+    return median if np.isfinite(median) else None
 
 
 def _number(value: float | None, digits: int = 3) -> str:
@@ -208,7 +223,8 @@ def task_section(
     lines += ["", "### Speed of learning", ""]
     text = (
         f"Area: the learning curve's mean height over the run. Steps and CPU-seconds to the level: the first "
-        f"evaluation at which the score reached {spec.level:g} (median over the seeds that reached it); "
+        f"evaluation at which the score reached {spec.level:g}, the median over all seeds with a seed that "
+        "never reached it (or diverged) counted as never, so '–' when half or more never did; "
         "CPU-seconds are the training process's, evaluations left out"
     )
     if on_axis:
@@ -226,7 +242,7 @@ def task_section(
         area = f"{s['area']:.3f} ± {s['area_std']:.3f}" if "area" in s else "–"
         to_level = "–" if s["steps_to_level"] is None else f"{s['steps_to_level']:.0f}"
         seconds = [s["axis_to_level"], s["cpu_to_level"]] if on_axis else [s["cpu_to_level"]]
-        row = f"| {label} | {area} | {s['reached']}/{s['seeds'] - s['failed']} | {to_level} |"
+        row = f"| {label} | {area} | {s['reached']}/{s['seeds']} | {to_level} |"
         lines.append(row + "".join(f" {_number(value, 1)} |" for value in seconds))
     lines += ["", first_to_level(summaries, on_axis)]
 
@@ -274,7 +290,8 @@ def throughput_axis(summaries: dict[str, dict[str, Any]], compute: dict[str, flo
 
 
 def first_to_level(summaries: dict[str, dict[str, Any]], on_axis: bool = False) -> str:
-    """Which method reaches the level first in steps and which in CPU-seconds (medians over seeds that did):
+    """Which method reaches the level first in steps and which in CPU-seconds (medians over all seeds, one
+    that never reached it counted as never, so a method most of whose seeds never got there is not first):
     on the compute axis when ``on_axis``, else the runs' own CPU-seconds."""
     parts = []
     cpu_key = "axis_to_level" if on_axis else "cpu_to_level"
@@ -377,14 +394,17 @@ def epsilon_schedule(runs: list[dict[str, Any]]) -> str:
     return "ε decaying as their files set it (" + "; ".join(text(*schedule) for schedule in schedules) + ")"
 
 
-def claim_rows(matrices: dict[str, np.ndarray]) -> list[tuple[str, str, str, tuple[float, float, float], str]]:
-    """The thesis's claims as probabilities of improvement: (claim, X, Y, P(X > Y), verdict) for each
-    pair of labels the grid has."""
+def claim_rows(matrices: dict[str, np.ndarray]) -> list[dict[str, Any]]:
+    """The thesis's claims as probabilities of improvement, one row for each pair of labels the grid has:
+    ``claim``, ``x``, ``y``, ``probability`` (P(X > Y) with its interval), ``effect`` (the difference of the two
+    rows' mean normalised scores), ``degenerate`` (an interval of no width), ``p`` (the permutation test's),
+    ``adjusted`` (Holm's, across the rows with enough seeds) and ``verdict``. A row with fewer than
+    ``statistics.MIN_VERDICT_SEEDS`` runs per task on either side gets no verdict and stays out of the family."""
     comparisons: list[tuple[str, str, str]] = []
     for rival in RIVALS:
         comparisons.append(("CAI best of the four", "CAI gaussian thesis", f"{rival} gaussian thesis"))
     methods = sorted({label.split()[0] for label in matrices if len(label.split()) == 3})
-    exploration, modes = EXPLORATION_CLAIM, "thesis mode against replay mode"
+    exploration, modes = EXPLORATION_CLAIM, "thesis mode against replay mode (the project's question)"
     for method in methods:
         comparisons.append((exploration, f"{method} gaussian thesis", f"{method} epsilon_greedy thesis"))
     for delayed, plain in DELAYED:
@@ -395,7 +415,24 @@ def claim_rows(matrices: dict[str, np.ndarray]) -> list[tuple[str, str, str, tup
     for claim, x, y in comparisons:
         if x in matrices and y in matrices:
             probability = statistics.probability_of_improvement(matrices[x], matrices[y])
-            rows.append((claim, x, y, probability, statistics.verdict(probability)))
+            enough = min(len(matrices[x]), len(matrices[y])) >= statistics.MIN_VERDICT_SEEDS
+            rows.append(
+                {
+                    "claim": claim, "x": x, "y": y, "probability": probability,
+                    "effect": float(matrices[x].mean() - matrices[y].mean()),
+                    "degenerate": statistics.degenerate(probability),
+                    "p": statistics.permutation_p_value(matrices[x], matrices[y]) if enough else None,
+                }
+            )  # fmt: skip
+    family = [row for row in rows if row["p"] is not None]
+    adjusted, rejected = statistics.holm([row["p"] for row in family])
+    for row, value, reject in zip(family, adjusted, rejected, strict=True):
+        row["adjusted"] = value
+        row["verdict"] = ("holds" if row["probability"][0] > 0.5 else "reversed") if reject else "not settled"
+    for row in rows:
+        if row["p"] is None:
+            row["adjusted"] = None
+            row["verdict"] = f"no verdict (fewer than {statistics.MIN_VERDICT_SEEDS} seeds)"
     return rows
 
 
@@ -425,8 +462,9 @@ def across_tasks(
         "## All tasks together",
         "",
         f"Final scores normalised per task between the random policy (0) and the reference controller (1: "
-        f"greedy pursuit on the tracking tasks, the LQR controller on the cart pole) on {', '.join(tasks)}; "
-        f"{_runs_text(per_task)}, a diverged run counting as 0. IQM: the mean of "
+        f"{_upper_references(references, tasks)}) on {', '.join(tasks)}; {_runs_text(per_task)}. The floor is "
+        f"{statistics.FLOOR:g}, the random policy's score: a diverged run and a run that ends below random both "
+        "count 0. IQM: the mean of "
         f"the middle half of all runs x tasks; median: of the tasks' mean scores (rliable's definition). "
         f"Intervals: 95% stratified bootstrap over runs within tasks "
         f"(rliable, {statistics.REPS} replications).",
@@ -448,14 +486,22 @@ def across_tasks(
     if not rows:
         lines += ["This grid has none of the pairs the claims compare.", ""]
         return lines
+    family = sum(row["p"] is not None for row in rows)
     lines += [
         "P(X > Y): the probability that a run of X ends above a run of Y on a task, averaged over the tasks "
-        "(rliable's probability of improvement), with its 95% interval. Verdict: **holds** when the interval "
-        "lies above 0.5, **reversed** when below, **not settled** when it contains 0.5. For thesis against "
-        "replay mode, *holds* means thesis mode ahead at the same number of steps.",
+        "(rliable's probability of improvement), with its 95% interval; effect: X's mean normalised score "
+        "minus Y's. p: a two-sided permutation test of P(X > Y) = 0.5 (the runs relabelled within each task, "
+        f"{statistics.PERMUTATIONS} relabellings); Holm: the p-value after Holm's step-down correction across "
+        f"the {family} claims of this report that have {statistics.MIN_VERDICT_SEEDS} seeds a side (family-wise "
+        f"error rate {statistics.ALPHA:g}). Verdict: **holds** when the Holm-adjusted p is at most "
+        f"{statistics.ALPHA:g} and P(X > Y) > 0.5, **reversed** when it is and P(X > Y) < 0.5, **not "
+        "settled** otherwise; a pair with fewer seeds on a side gets no verdict. An interval marked "
+        "*degenerate* has no width (every resample the same: complete separation, or ties), so read the "
+        "effect and the p-value instead. For thesis against replay mode, *holds* means thesis mode ahead at "
+        "the same number of steps.",
         "",
     ]
-    if any(claim == EXPLORATION_CLAIM for claim, *_ in rows):
+    if any(row["claim"] == EXPLORATION_CLAIM for row in rows) and not _protocol_rows(runs):
         lines += [
             f"The ε-greedy rows run each method's file with {epsilon_schedule(runs)} in place of the Gaussian σ; "
             "the other values in the file were tuned with Gaussian exploration, so this claim compares a tuned "
@@ -463,14 +509,33 @@ def across_tasks(
             "",
         ]
     lines += [
-        "| claim | comparison | runs per task (X, Y) | P(X > Y) [interval] | verdict |",
-        "|---|---|---|---|---|",
+        "| claim | comparison | runs per task (X, Y) | P(X > Y) [interval] | effect | p | Holm | verdict |",
+        "|---|---|---|---|---|---|---|---|",
     ]
-    for claim, x, y, probability, verdict_text in rows:
-        runs = f"{per_task[x]}, {per_task[y]}"
-        lines.append(f"| {claim} | {x} > {y} | {runs} | {_interval_text(probability)} | {verdict_text} |")
+    for row in rows:
+        x, y = row["x"], row["y"]
+        probability = _interval_text(row["probability"]) + (" *degenerate*" if row["degenerate"] else "")
+        p_text = "–" if row["p"] is None else f"{row['p']:.4f}"
+        holm_text = "–" if row["adjusted"] is None else f"{row['adjusted']:.4f}"
+        lines.append(
+            f"| {row['claim']} | {x} > {y} | {per_task[x]}, {per_task[y]} | {probability} | {row['effect']:+.3f} "
+            f"| {p_text} | {holm_text} | {row['verdict']} |"
+        )
     lines.append("")
     return lines
+
+
+def _upper_references(references: dict[str, dict[str, float]], tasks: list[str]) -> str:
+    """Which controller is each task's 1, e.g. ``planned pursuit on ThesisTracking-v0; linear (LQR) on ...``."""
+    names: dict[str, list[str]] = defaultdict(list)
+    for task in tasks:
+        names[str(statistics.reference_name(references[task]))].append(task)
+    return "; ".join(f"{name} on {' and '.join(on)}" for name, on in names.items())
+
+
+def _protocol_rows(runs: list[dict[str, Any]]) -> bool:
+    """Whether the runs are a protocol's (``benchmarks.protocols``), whose ε-greedy rows have grids of their own."""
+    return bool(runs) and all(run.get("eval_seed") is not None for run in runs)
 
 
 def axis_agreement(runs: list[dict[str, Any]], axis: dict[str, dict[str, float]], spread: float = 1.5) -> str:
@@ -529,6 +594,31 @@ def compute_paragraph(measurements: dict[str, Any], tasks: list[str], runs: list
     return text + axis_agreement(runs or [], axis)
 
 
+def protocol_name(runs: list[dict[str, Any]]) -> str | None:
+    """The protocol the runs are of (the folder of ``benchmarks/hyperparams`` their files are in), or None."""
+    if not _protocol_rows(runs):
+        return None
+    names = {Path(run["config_file"]).parent.parent.name for run in runs if run.get("config_file")}
+    return names.pop() if len(names) == 1 else None
+
+
+def episodes_text(runs: list[dict[str, Any]]) -> str:
+    """Which episodes the scores are on: held-out ones for a protocol's runs, else the tuning studies' own."""
+    if _protocol_rows(runs):
+        seeds = sorted({run["eval_seed"] for run in runs})
+        finals = sorted({run.get("final_episodes") or run.get("eval_episodes", 0) for run in runs})
+        return (
+            f"Scores are the greedy policy's on held-out episodes seeded from {', '.join(map(str, seeds))}, which no "
+            f"tuning run ever saw ({' or '.join(map(str, finals))} episodes for a run's final score); the grids "
+            f"scored their points on the tuning episodes, seeded from {TUNING_EPISODES}."
+        )
+    return (
+        f"Scores are the greedy policy's on evaluation episodes seeded from {TUNING_EPISODES}: the same episodes the "
+        "tuning studies scored their trials on, so a tuned row's score is not a held-out one "
+        "(`python -m benchmarks.protocols` scores on held-out episodes)."
+    )
+
+
 def build_report(results: Path, figures: bool = True) -> str:
     runs = load_runs(results)
     references_path = results / "references.json"
@@ -538,12 +628,12 @@ def build_report(results: Path, figures: bool = True) -> str:
         by_task[run["task"]].append(run)
     sittings = sorted({run["sitting"] for run in runs})
     failed = sum(bool(run["failed"]) for run in runs)
+    protocol = protocol_name(runs)
     lines = [
-        "# Benchmark report",
+        "# Benchmark report" + (f": the {protocol} protocol" if protocol else ""),
         "",
         f"{len(runs)} runs ({failed} diverged) on {len(by_task)} tasks, from {len(sittings)} harness sitting(s); "
-        "made by `python -m benchmarks.report` from the saved runs. Scores are the greedy policy's on separate "
-        "evaluation episodes (seeds 10000 and up).",
+        f"made by `python -m benchmarks.report` from the saved runs. {episodes_text(runs)}",
         "",
         machine_speed(runs),
         "",

@@ -8,7 +8,12 @@ of the statistical precipice", 2021), the field's library for them:
   mean with their intervals, performance profiles (the fraction of
   runs above each normalised score τ), and the probability of improvement P(X > Y) of one method
   over another, averaged over the tasks, with its interval;
-- learning curves: the median over seeds at each evaluation with its interval.
+- learning curves: the median over seeds at each evaluation with its interval;
+- for the claims, a permutation test of P(X > Y) = 0.5 and Holm's step-down correction across the
+  claims of a report (the family-wise error rate at ``ALPHA``), and a flag on a degenerate interval.
+
+Normalised scores have a floor at 0, the random policy's score: a diverged run and a run that ends
+below random both count 0, so a method is not ranked by how far below random it collapses.
 
 Bootstraps use ``REPS`` replications and a fixed seed for each estimate, so a report made twice
 from the same runs is the same report, and an interval depends only on the scores it is of.
@@ -21,6 +26,10 @@ import numpy as np
 
 REPS = 2000
 CONFIDENCE = 0.95
+FLOOR = 0.0  # normalised: the random policy
+ALPHA = 0.05  # the family-wise error rate of a report's claims (Holm)
+PERMUTATIONS = 10_000
+MIN_VERDICT_SEEDS = 10  # a row with fewer seeds than this enters no verdict
 
 
 SEED = 0
@@ -81,14 +90,20 @@ def task_estimates(values: np.ndarray) -> dict[str, tuple[float, float, float]]:
 UPPER_NAMES = ("planned pursuit", "linear (LQR)")
 
 
-def reference_score(references: dict[str, float]) -> float | None:
-    """A task's upper reference: planned pursuit or the LQR controller where recorded, else the one
-    controller not random (greedy pursuit in the suites' folders)."""
+def reference_name(references: dict[str, float]) -> str | None:
+    """The name of a task's upper reference: planned pursuit or the LQR controller where recorded, else the
+    one controller not random (greedy pursuit in the suites' folders)."""
     for name in UPPER_NAMES:
         if name in references:
-            return references[name]
-    others = [value for name, value in references.items() if name != "random"]
+            return name
+    others = [name for name in references if name != "random"]
     return others[0] if others else None
+
+
+def reference_score(references: dict[str, float]) -> float | None:
+    """A task's upper reference's score (:func:`reference_name`)."""
+    name = reference_name(references)
+    return None if name is None else references[name]
 
 
 def normalize(score: float, references: dict[str, float]) -> float:
@@ -104,12 +119,13 @@ def score_matrices(
 ) -> tuple[dict[str, np.ndarray], list[str]]:
     """Normalised final scores as rliable takes them: {label: runs x tasks}.
 
-    ``finals[label][task]`` lists the label's final scores by seed (None for a diverged run, which
-    counts as the random policy's score: 0). Only labels with runs on every task that has both
-    references (random and a controller) enter, so that every bootstrap is stratified over the same
-    tasks. Each label keeps as many runs per task as it has on its sparsest task (its first seeds):
-    the labels need not agree, since rliable resamples each label, and each side of a probability of
-    improvement, on its own; a 10-seed row is not cut to a 3-seed row's length.
+    ``finals[label][task]`` lists the label's final scores by seed (None for a diverged run). Scores are
+    floored at ``FLOOR``, the random policy's 0: a diverged run and a run that ends below random count
+    alike. Only labels with runs on every task that has both references (random and a controller)
+    enter, so that every bootstrap is stratified over the same tasks. Each label keeps as many runs
+    per task as it has on its sparsest task (its first seeds): the labels need not agree, since
+    rliable resamples each label, and each side of a probability of improvement, on its own; a
+    10-seed row is not cut to a 3-seed row's length.
 
     :return: the matrices (a label's runs per task: its matrix's rows) and the tasks (columns)
     """
@@ -126,7 +142,7 @@ def score_matrices(
         columns = []
         for task in tasks:
             scores = finals[label][task][: runs[label]]
-            columns.append([0.0 if s is None else normalize(s, references[task]) for s in scores])
+            columns.append([FLOOR if s is None else max(FLOOR, normalize(s, references[task])) for s in scores])
         matrices[label] = np.array(columns, dtype=float).T
     return matrices, tasks
 
@@ -184,3 +200,57 @@ def curve_band(scores: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     # runs x 1 task x evaluations: the runs are resampled, each keeping its whole curve
     points, intervals = _interval_estimates({"x": scores[:, None, :]}, lambda x: np.median(x[:, 0, :], axis=0))
     return points["x"], intervals["x"][0], intervals["x"][1]
+
+
+def permutation_p_value(x: np.ndarray, y: np.ndarray, permutations: int | None = None) -> float:
+    """The two-sided p-value of P(X > Y) = 0.5 (``x``, ``y``: runs x tasks): the share of relabellings,
+    within each task, of the pooled runs into groups of X's and Y's sizes whose P(X > Y), averaged over the
+    tasks, lies at least as far from 0.5 as the observed one (the observed labelling counted once, so the
+    p-value is never 0). A fixed seed: the same scores give the same p-value.
+
+    :param permutations: relabellings drawn (``PERMUTATIONS`` by default)
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if x.ndim != 2 or y.ndim != 2 or x.shape[1] != y.shape[1] or not len(x) or not len(y):
+        raise ValueError(f"x and y must be runs x tasks with the same tasks, got shapes {x.shape} and {y.shape}")
+    permutations = PERMUTATIONS if permutations is None else permutations
+    rng = np.random.default_rng(SEED)
+    n, pooled = len(x), np.concatenate([x, y])
+
+    def improvement(columns: np.ndarray) -> np.ndarray:
+        """P(X > Y) + P(X = Y) / 2 (the Mann-Whitney U over n m), per draw: ``columns`` is draws x runs."""
+        a, b = columns[:, :n, None], columns[:, None, n:]
+        return (a > b).mean(axis=(1, 2)) + 0.5 * (a == b).mean(axis=(1, 2))
+
+    observed = float(np.mean([improvement(pooled[None, :, t])[0] for t in range(pooled.shape[1])]))
+    extreme, done = 0, 0
+    while done < permutations:
+        draws = min(1000, permutations - done)
+        per_task = []
+        for t in range(pooled.shape[1]):
+            order = np.argsort(rng.random((draws, len(pooled))), axis=1)  # each task relabelled on its own
+            per_task.append(improvement(pooled[:, t][order]))
+        values = np.mean(per_task, axis=0)
+        extreme += int(np.sum(np.abs(values - 0.5) >= abs(observed - 0.5) - 1e-12))
+        done += draws
+    return (extreme + 1) / (permutations + 1)
+
+
+def holm(p_values: list[float], alpha: float = ALPHA) -> tuple[list[float], list[bool]]:
+    """Holm's step-down correction: the adjusted p-values (in the given order) and which are rejected at
+    family-wise error rate ``alpha``. Sorted ascending, p_(k) is compared with alpha / (m - k + 1), and every
+    hypothesis after the first that is not rejected is kept."""
+    m = len(p_values)
+    order = sorted(range(m), key=lambda i: p_values[i])
+    adjusted = [0.0] * m
+    running = 0.0
+    for rank, i in enumerate(order):
+        running = max(running, min(1.0, (m - rank) * p_values[i]))
+        adjusted[i] = running
+    return adjusted, [value <= alpha for value in adjusted]
+
+
+def degenerate(interval: tuple[float, float, float], tolerance: float = 1e-9) -> bool:
+    """Whether a bootstrap interval has no width: every resample gave the same value (complete
+    separation of the two rows' runs, or ties), so it says nothing of the uncertainty."""
+    return interval[2] - interval[1] <= tolerance

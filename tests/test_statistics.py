@@ -27,9 +27,9 @@ def test_normalised_scores_run_from_random_to_the_reference_controller():
         statistics.normalize(1.0, {"random": 0.0})
 
 
-def test_score_matrices_count_a_diverged_run_as_random_and_keep_only_labels_on_every_task():
+def test_score_matrices_count_diverged_and_collapsed_runs_as_random_and_keep_only_labels_on_every_task():
     finals = {
-        "CAI": {"ThesisCartPole-v0": [1000.0, None, 500.0], "ThesisTracking-v0": [-1.0, -3.0, -5.0, -2.0]},
+        "CAI": {"ThesisCartPole-v0": [1000.0, None, 500.0], "ThesisTracking-v0": [-1.0, -3.0, -9.0, -2.0]},
         "WF": {"ThesisCartPole-v0": [0.0, 250.0], "ThesisTracking-v0": [-5.0, -4.0]},
         "TD3": {"ThesisCartPole-v0": [1000.0]},  # no tracking run: left out of the aggregate
     }
@@ -38,7 +38,8 @@ def test_score_matrices_count_a_diverged_run_as_random_and_keep_only_labels_on_e
     # Each label keeps the runs of its sparsest task: CAI's 3 are not cut to WF's 2.
     runs = {label: matrix.shape[0] for label, matrix in matrices.items()}
     assert runs == {"CAI": 3, "WF": 2}
-    np.testing.assert_allclose(matrices["CAI"], [[1.0, 1.0], [0.0, 0.5], [0.5, 0.0]])  # runs x tasks
+    # runs x tasks; CAI's −9 on tracking (−1 normalised, below random) is floored at 0 like its diverged run
+    np.testing.assert_allclose(matrices["CAI"], [[1.0, 1.0], [0.0, 0.5], [0.5, 0.0]])
     np.testing.assert_allclose(matrices["WF"], [[0.0, 0.0], [0.25, 0.25]])
     # rliable takes the two sides of a probability of improvement at their own lengths.
     assert 0.0 <= statistics.probability_of_improvement(matrices["CAI"], matrices["WF"])[0] <= 1.0
@@ -102,8 +103,12 @@ def test_report_gives_the_aggregate_the_claims_and_who_reaches_the_level_first_i
     assert "## All tasks together" in text and "3 runs per task" in text
     # CAI: 0.9 on the cart pole and (−1.5 + 5) / 4 = 0.875 on tracking: IQM of 0.9 x3, 0.875 x3.
     assert "| CAI gaussian thesis | 3 | 0.887 [" in text
-    claim = "| CAI best of the four | CAI gaussian thesis > WF gaussian thesis | 3, 3 | 1.000 [1.000, 1.000] | holds |"
-    assert claim in text
+    # Three seeds a side: the claim is shown, with its degenerate interval flagged, but gets no verdict.
+    claim = (
+        "| CAI best of the four | CAI gaussian thesis > WF gaussian thesis | 3, 3 | 1.000 [1.000, 1.000] *degenerate* |"
+    )
+    assert claim + " +0.775 | – | – | no verdict (fewer than 10 seeds) |" in text
+    assert "on evaluation episodes seeded from 10000: the same episodes the tuning studies scored" in text
     # The exploration claim says that its epsilon-greedy rows run the Gaussian-tuned files.
     assert "| Gaussian exploration better than ε-greedy | WF gaussian thesis > WF epsilon_greedy thesis |" in text
     assert "compares a tuned Gaussian setting with an untuned ε-greedy one" in text
@@ -148,3 +153,82 @@ def test_an_interval_depends_only_on_its_scores():
     statistics.aggregates({"b": x})
     after = np.random.get_state()
     assert state[0] == after[0] and np.array_equal(state[1], after[1]) and state[2:] == after[2:]  # left as found
+
+
+def test_holm_adjusts_step_down_and_keeps_the_given_order():
+    adjusted, rejected = statistics.holm([0.01, 0.04, 0.03, 0.005])
+    # sorted: 0.005 x 4 = 0.02, 0.01 x 3 = 0.03, 0.03 x 2 = 0.06, 0.04 x 1 = 0.04 -> raised to 0.06 (monotone)
+    np.testing.assert_allclose(adjusted, [0.03, 0.06, 0.06, 0.02])
+    assert rejected == [True, False, False, True]
+    assert statistics.holm([0.6, 0.9]) == ([1.0, 1.0], [False, False])  # capped at 1
+
+
+def test_permutation_p_value_of_separated_tied_and_overlapping_rows():
+    rng = np.random.default_rng(3)
+    low = rng.normal(size=(10, 2))
+    # Complete separation on both tasks: only the observed labelling (and its mirror) is as extreme.
+    assert statistics.permutation_p_value(low + 10.0, low, permutations=2000) == pytest.approx(1 / 2001)
+    # The same scores on both sides: P(X > Y) = 0.5 exactly, and every relabelling is at least as far from it.
+    assert statistics.permutation_p_value(low, low[::-1], permutations=500) == 1.0
+    shifted = statistics.permutation_p_value(low + 0.8, low, permutations=2000)
+    assert 1 / 2001 < shifted < 0.05
+    assert statistics.permutation_p_value(low + 0.8, low, permutations=2000) == shifted  # seeded
+    with pytest.raises(ValueError, match="runs x tasks"):
+        statistics.permutation_p_value(low, low[:, :1])
+
+
+def test_a_degenerate_interval_is_one_of_no_width():
+    assert statistics.degenerate((0.833, 0.833, 0.833))
+    assert not statistics.degenerate((0.7, 0.515, 0.85))
+
+
+def curve_run(seed, curve, failed=None):
+    run = saved("CAI gaussian thesis", "ThesisCartPole-v0", seed, curve[-1][1], curve, failed)
+    return dict(run, final_score=None) if failed else run
+
+
+def test_time_to_the_level_counts_every_seed_a_non_reaching_one_as_never():
+    reaching = curve_run(0, [[10, 600.0, 2.0], [20, 700.0, 4.0]])
+    late = curve_run(1, [[10, 100.0, 2.0], [20, 600.0, 4.0]])
+    never = curve_run(2, [[10, 100.0, 2.0], [20, 200.0, 4.0]])
+    diverged = curve_run(3, [[10, 600.0, 2.0]], failed="diverged")
+    two_of_three = report.summarize_method([reaching, late, never], 500.0)
+    assert two_of_three["reached"] == 2 and two_of_three["seeds"] == 3
+    assert two_of_three["steps_to_level"] == 20.0 and two_of_three["cpu_to_level"] == 4.0  # median of 10, 20, never
+    one_of_three = report.summarize_method([reaching, never, diverged], 500.0)
+    assert one_of_three["reached"] == 1 and one_of_three["steps_to_level"] is None  # most seeds never got there
+    assert one_of_three["cpu_to_level"] is None
+    # A row one seed of which got there fast is not first against a row every seed of which got there later.
+    summaries = {
+        "fast once": one_of_three,
+        "slow always": report.summarize_method([late, dict(late, seed=4), dict(late, seed=5)], 500.0),
+    }
+    assert "**slow always** (20)" in report.first_to_level(summaries) and "fast once" not in report.first_to_level(
+        summaries
+    )
+
+
+def test_claims_with_ten_seeds_get_holm_adjusted_verdicts(tmp_path):
+    rng = np.random.default_rng(0)
+    runs = []
+    for seed in range(10):
+        for task, span in (("ThesisCartPole-v0", 1000.0), ("ThesisTracking-v0", 4.0)):
+            low = -5.0 if task == "ThesisTracking-v0" else 0.0
+            good, bad, near = (low + span * value for value in (0.9 + 0.05 * rng.random(), 0.2, 0.2 + 0.01 * seed))
+            curve = lambda final: [[10, final, 1.0], [20, final, 2.0]]  # noqa: E731
+            runs.append(saved("CAI gaussian thesis", task, seed, good, curve(good)))
+            runs.append(saved("WF gaussian thesis", task, seed, bad, curve(bad)))
+            runs.append(saved("ADHDP gaussian thesis", task, seed, near, curve(near)))
+    for run in runs:
+        records.save_run(tmp_path, run)
+    (tmp_path / "references.json").write_text(json.dumps(REFERENCES))
+    text = report.build_report(tmp_path, figures=False)
+    rows = {line.split(" | ")[1]: line for line in text.splitlines() if line.startswith("| CAI best of the four")}
+    assert rows["CAI gaussian thesis > WF gaussian thesis"].endswith("| holds |")
+    assert "*degenerate*" in rows["CAI gaussian thesis > WF gaussian thesis"]
+    # Two claims in the family, each p about 1/10001: Holm doubles the smaller.
+    assert (
+        "| 0.0001 | 0.0002 | holds |"
+        in rows["CAI gaussian thesis > ADHDP gaussian thesis"] + rows["CAI gaussian thesis > WF gaussian thesis"]
+    )
+    assert "across the 2 claims of this report" in text
