@@ -22,6 +22,8 @@ the cart pole), greedy and detour pursuit as named rows.
 Runs are the harness's (``benchmarks.harness.run_grid``): one process each, resumable, recorded in
 ``RESULTS/grid/runs.jsonl`` (the grid) and ``RESULTS/runs.jsonl`` (the evaluation). The tasks are
 done one after the other, each to its evaluation, so a stopped command leaves whole tasks behind it.
+The evaluation refuses to go on when the machine has become slower than when its saved runs were
+made (``--max-slowdown``); the grid does not check, since only its scores are used.
 """
 
 import argparse
@@ -203,22 +205,33 @@ def evaluation_specs(protocol: str, task: str, methods: tuple[str, ...], results
 
 
 def run(
-    protocol: str, stage: str, tasks: tuple[str, ...], methods: tuple[str, ...], results: Path, jobs: int | None
+    protocol: str,
+    stage: str,
+    tasks: tuple[str, ...],
+    methods: tuple[str, ...],
+    results: Path,
+    jobs: int | None,
+    max_slowdown: float | None = 1.5,
 ) -> None:
-    """Do ``stage`` (grid, choose, evaluate, or all three) of ``protocol`` for ``tasks``, one task after another."""
+    """Do ``stage`` (grid, choose, evaluate, or all three) of ``protocol`` for ``tasks``, one task after another.
+
+    :param max_slowdown: the evaluation's check of the machine's speed against its saved runs
+        (``benchmarks.harness.check_machine_speed``; 0: none). The grid has none: a grid run is used
+        only for its score, never for its CPU-seconds.
+    """
     from benchmarks.harness import run_grid, write_references
     from benchmarks.report import write_report
 
     for task in tasks:
         if stage in ("grid", "all"):
-            run_grid(grid_specs(protocol, task, methods), results / "grid", jobs, max_slowdown=1.5)
+            run_grid(grid_specs(protocol, task, methods), results / "grid", jobs, max_slowdown=0)
         if stage in ("choose", "all"):
             choose(protocol, task, methods, results)
         if stage in ("evaluate", "all"):
             write_references(results, [task], episodes=FINAL_EPISODES, seed=HELD_OUT_EPISODES, bounds=True)
             specs = evaluation_specs(protocol, task, methods, results)
             if specs:
-                run_grid(specs, results, jobs, max_slowdown=1.5)
+                run_grid(specs, results, jobs, max_slowdown=max_slowdown)
     if stage in ("evaluate", "all") and load_runs(results):
         print(f"report: {write_report(results)}")
 
@@ -233,11 +246,19 @@ def main(argv: list[str] | None = None) -> None:
         "--results", type=Path, default=None, help="results folder (default: benchmarks/results/PROTOCOL)"
     )
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="runs at once")
+    parser.add_argument(
+        "--max-slowdown",
+        type=float,
+        default=1.5,
+        help="the evaluation stops when the machine is this many times slower than when its saved runs were "
+        "made (0: no check; the grid is never checked)",
+    )
     args = parser.parse_args(argv)
     try:
         tasks = select(args.tasks, THESIS_TASKS, "task")
         methods = select(args.methods, (*THESIS_METHODS, *AS_RAN_BASELINES), "method")
-        run(args.protocol, args.stage, tasks, methods, args.results or RESULTS / args.protocol, args.jobs)
+        results = args.results or RESULTS / args.protocol
+        run(args.protocol, args.stage, tasks, methods, results, args.jobs, args.max_slowdown)
     except ConfigError as error:
         parser.exit(2, f"error: {error}\n")
 

@@ -118,3 +118,20 @@ def test_a_protocol_end_to_end_on_a_tiny_budget(tmp_path, monkeypatch):
     assert set(references) == {"random", "greedy pursuit", "planned pursuit"}
     assert references["planned pursuit"] > references["greedy pursuit"] > references["random"]
     assert (results / "report.md").exists()
+
+
+def test_only_the_evaluation_checks_the_machine_speed(tmp_path, monkeypatch):
+    """A grid run is used for its score alone, so a slower machine does not stop the grid; the evaluation,
+    whose CPU-seconds are compared, keeps the check the command is given."""
+    import benchmarks.harness
+
+    checks = []
+    monkeypatch.setattr(benchmarks.harness, "run_grid", lambda specs, results, jobs, max_slowdown: checks.append(
+        (results.name, max_slowdown)
+    ))  # fmt: skip
+    monkeypatch.setattr(benchmarks.harness, "write_references", lambda *args, **kwargs: None)
+    chosen = {TASK: {"CAI gaussian thesis": {"values": protocols.grid_points("CAI")["p0"]}}}
+    (tmp_path / "chosen.json").write_text(json.dumps(chosen))
+    protocols.run("as-ran", "grid", (TASK,), ("CAI",), tmp_path, 1, max_slowdown=1.5)
+    protocols.run("as-ran", "evaluate", (TASK,), ("CAI",), tmp_path, 1, max_slowdown=1.5)
+    assert checks == [("grid", 0), (tmp_path.name, 1.5)]
