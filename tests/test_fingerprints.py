@@ -74,7 +74,12 @@ EXTRAS: dict[str, tuple[str, dict[str, Any], bool]] = {
         {"policy_kwargs": {"net_arch": [64], "weight_function": "square"}, "actor_rule": "gradient"},
         False,
     ),
-    "cai/relu-two-layers": ("cai", {"policy_kwargs": {"net_arch": [32, 32], "activation_fn": th.nn.ReLU}}, False),
+    # reward_scale 0.1: unscaled, this critic's δ turns NaN at step 578 (now a DivergenceError)
+    "cai/relu-two-layers": (
+        "cai",
+        {"policy_kwargs": {"net_arch": [32, 32], "activation_fn": th.nn.ReLU}, "reward_scale": 0.1},
+        False,
+    ),
     "wf/target-advantage": ("wf", {"online_target_tau": 0.01, "advantage_scaling": 0.5}, False),
     "wf/separate-networks-relative-smoothing": (
         "wf",

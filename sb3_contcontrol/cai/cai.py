@@ -12,7 +12,7 @@ from torch.nn import functional as F
 
 from sb3_contcontrol.cai.policies import CAIPolicy, MlpPolicy
 from sb3_contcontrol.common.closed_form import mse_loss_backward, set_gradients
-from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm
+from sb3_contcontrol.common.off_policy import ThesisOffPolicyAlgorithm, all_finite
 from sb3_contcontrol.common.presets import REPLAY_MODE, THESIS_MODE
 
 IMPROVE_TOWARD = ("executed", "sampled")
@@ -106,7 +106,13 @@ class CAI(ThesisOffPolicyAlgorithm):
         return sampled.astype(np.float32) if self.improve_toward == "sampled" else executed
 
     def _actor_update_counts(self, td_error: np.ndarray) -> np.ndarray:
-        """How many times each sample moves the actor: 0 if δ ≤ 0, else 1, or ⌈δ / √var⌉ with ``variance``."""
+        """How many times each sample moves the actor: 0 if δ ≤ 0, else 1, or ⌈δ / √var⌉ with ``variance``.
+
+        :raises DivergenceError: when δ is not finite (a NaN δ would leave the actor still, δ > 0 being false,
+            and the critic broken without a word)
+        """
+        if not all_finite(td_error):
+            raise self._divergence("the TD error δ", td_error)
         if not self.variance:
             return (td_error > 0).astype(np.float32)
         # CACLA+Var: var ← (1 - β_v) var + β_v δ² (the batch's mean δ²), then ⌈δ / √var⌉ where δ > 0.

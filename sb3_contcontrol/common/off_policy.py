@@ -38,6 +38,16 @@ REPLAY_N_STEPS = 3
 SelfThesisAlgorithm = TypeVar("SelfThesisAlgorithm", bound="ThesisOffPolicyAlgorithm")
 
 
+def all_finite(values: np.ndarray) -> bool:
+    """``np.isfinite(values).all()``, at a tenth of its cost for one value (one env, one action dimension)."""
+    return math.isfinite(values.flat[0]) if values.size == 1 else bool(np.isfinite(values).all())
+
+
+class DivergenceError(FloatingPointError):
+    """A learner's values or parameters became NaN or infinite during ``learn()``: the message names the
+    method, the step, the quantity that was not finite, and the parameters that are not."""
+
+
 def linear_schedule(name: str, value: str) -> Schedule:
     """rl-zoo3's ``"lin_<initial value>"`` (a value > 0, decaying linearly to 0 over the run) as SB3's
     ``LinearSchedule``; anything else is refused with a message naming ``name``."""
@@ -422,6 +432,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             return super()._sample_action(learning_starts, action_noise, n_envs)
         observation = th.as_tensor(self._last_obs, device=self.device)
         scaled_action = self._exploration_center_action(observation).cpu().numpy()
+        if not all_finite(scaled_action):  # before the env sees it
+            raise self._divergence("the policy's action", scaled_action)
         if self.exploration == "gaussian" and self._exploration_sigma > 0:
             scaled_action = scaled_action + np.random.normal(0.0, self._exploration_sigma, scaled_action.shape)
         elif self.exploration == "epsilon_greedy":
@@ -433,6 +445,18 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
         # np.clip(scaled_action, -1, 1) without np.clip's Python wrapper: the same numbers
         executed = np.minimum(np.maximum(scaled_action, -1.0), 1.0).astype(np.float32)
         return self.policy.unscale_action(executed), self._stored_action(scaled_action, executed)
+
+    def _divergence(self, quantity: str, values: np.ndarray) -> DivergenceError:
+        """The error for a ``quantity`` found not finite, naming the parameters that are not (looked at only
+        now, when something already is)."""
+        broken = [name for name, parameter in self.policy.named_parameters() if not th.isfinite(parameter).all()]
+        shown = ", ".join(broken[:6]) + (f" and {len(broken) - 6} more" if len(broken) > 6 else "")
+        return DivergenceError(
+            f"{type(self).__name__} diverged at step {self.num_timesteps}: {quantity} is "
+            f"{np.asarray(values).ravel()[:4].tolist()}; "
+            + (f"non-finite parameters: {shown}" if broken else "every parameter is still finite")
+            + ". Smaller learning rates or a smaller reward_scale keep the updates stable."
+        )
 
     def _stored_action(self, sampled: np.ndarray, executed: np.ndarray) -> np.ndarray:
         """The action the update learns from, in the scaled space: the executed one, clipped to [-1, 1]
