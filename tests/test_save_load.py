@@ -84,3 +84,22 @@ def test_a_plain_n_step_model_loads_with_its_n_step_buffer_and_no_warning(tmp_pa
         loaded = algorithm.load(tmp_path / "model.zip")
     assert isinstance(loaded.replay_buffer, NStepReplayBuffer)
     assert loaded.n_steps == loaded.replay_buffer.n_steps == 3 and loaded.replay_buffer.gamma == loaded.gamma
+
+
+@pytest.mark.parametrize("index", range(len(CASES)))
+def test_a_model_saved_by_an_earlier_version_loads_and_acts_the_same(index):
+    """tests/saved-models/: zips saved by the version named in actions.json (tests/saved_models.py)."""
+    import json
+
+    from tests import saved_models
+
+    algorithm, mode, _ = CASES[index]
+    record = json.loads((saved_models.FOLDER / "actions.json").read_text())
+    name = saved_models.case_name(algorithm, mode, index)
+    loaded = algorithm.load(saved_models.FOLDER / f"{name}.zip")
+    actions = loaded.predict(np.asarray(record["observations"], dtype=np.float32), deterministic=True)[0]
+    expected = record["models"][name]
+    np.testing.assert_allclose(actions, expected["actions"], rtol=1e-5, atol=1e-6)
+    assert saved_models.state(loaded) == pytest.approx({key: expected[key] for key in saved_models.state(loaded)})
+    loaded.set_env(make_vec_env("ThesisTracking-v0", n_envs=1, seed=1))
+    loaded.learn(20, reset_num_timesteps=False)  # and goes on learning
