@@ -68,7 +68,12 @@ def execute_run(spec: RunSpec, results: str, sitting: str) -> dict[str, Any]:
     }
     start = time.perf_counter()
     if spec.point is not None or spec.final_episodes is not None or spec.eval_seed != TUNING_EPISODES:
-        record.update(point=spec.point, eval_seed=spec.eval_seed, final_episodes=spec.final_episodes)
+        record.update(
+            point=spec.point,
+            eval_seed=spec.eval_seed,
+            eval_episodes=spec.eval_episodes,
+            final_episodes=spec.final_episodes,
+        )
     evaluation = PeriodicEvaluation(
         spec.task,
         eval_every=spec.eval_every,

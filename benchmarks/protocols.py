@@ -46,7 +46,7 @@ from benchmarks.configs import (
     RunSpec,
     select,
 )
-from benchmarks.records import load_runs
+from benchmarks.records import load_runs, runs_file
 from sb3_contcontrol.zoo.config import load_yaml, shown
 
 HYPERPARAMS = Path(__file__).parent / "hyperparams"
@@ -204,6 +204,84 @@ def evaluation_specs(protocol: str, task: str, methods: tuple[str, ...], results
     return specs
 
 
+def _episodes(run: dict[str, Any]) -> int:
+    """The evaluation episodes a run was scored on in all: its curve's points but the last, each of
+    ``eval_episodes`` (10 where not recorded, the suites' number), and the last, its final scores."""
+    return run.get("eval_episodes", 10) * (len(run["curve"]) - 1) + len(run["final_scores"])
+
+
+def _probe(runs: list[dict[str, Any]]) -> str:
+    probes = [run["probe_cpu_seconds"][0] for run in runs if run.get("probe_cpu_seconds")]
+    return f"{np.median(probes):.3f}" if probes else "–"
+
+
+def _seconds(runs: list[dict[str, Any]], episodes: int) -> float | None:
+    """The median wall seconds of a run like these with ``episodes`` evaluation episodes in all: its training
+    seconds and, per episode, what these runs' evaluations took (``seconds - train_seconds`` over their
+    episodes)."""
+    timed = [run for run in runs if run.get("train_seconds") and run.get("seconds")]
+    if not timed:
+        return None
+    per_episode = [(run["seconds"] - run["train_seconds"]) / _episodes(run) for run in timed if run["curve"]]
+    return float(np.median([run["train_seconds"] for run in timed]) + episodes * np.median(per_episode or [0.0]))
+
+
+def cost_table(
+    protocol: str, tasks: tuple[str, ...], methods: tuple[str, ...], results: Path, reference: Path
+) -> list[str]:
+    """The protocol's cost: per task and stage, the runs planned and recorded, the core-hours the recorded
+    runs took (their wall seconds, one run a core) and an estimate of the rest. A run not yet recorded is
+    estimated, with the evaluation episodes its stage scores, from the first of these that has a finished
+    run: the recorded runs of its row, task and stage; of its row and task in the other stage; the
+    ``reference`` folder's runs of its row and task (a suite's); the task's recorded runs of the stage;
+    the task's recorded runs."""
+    recorded = {"grid": load_runs(results / "grid"), "evaluation": load_runs(results)}
+    suite = load_runs(reference) if runs_file(reference).exists() else []
+    points = CURVE_EPISODES * 9 + FINAL_EPISODES  # nine curve points, then the final one
+    lines = [
+        "| task | stage | runs planned | recorded | core-hours spent | speed probe (s) | core-hours to go (estimate) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    totals = [0.0, 0.0]
+    for task in tasks:
+        labels = [label(*row) for row in rows(methods)]
+        for stage, planned, episodes in (
+            ("grid", {lab: GRID_SIZE * len(TUNING_SEEDS) for lab in labels}, TUNING_EPISODE_COUNT),
+            ("evaluation", {lab: len(EVALUATION_SEEDS) for lab in labels}, points),
+        ):
+            done = [run for run in recorded[stage] if run["task"] == task and run["label"] in planned]
+            spent = sum(run["seconds"] for run in done if run.get("seconds"))
+            to_go = 0.0
+            for lab, count in planned.items():
+                mine = [run for run in done if run["label"] == lab]
+                left = count - len(mine)
+                if left <= 0:
+                    continue
+                protocol_runs = [run for runs in recorded.values() for run in runs if run["task"] == task]
+                candidates = (
+                    mine,  # this row, task and stage
+                    [run for run in protocol_runs if run["label"] == lab],  # this row and task, the other stage
+                    [run for run in suite if run["task"] == task and run["label"] == lab],
+                    done,  # this task and stage, any row
+                    protocol_runs,
+                )
+                like = next((runs for runs in candidates if any(not run["failed"] for run in runs)), [])
+                each = _seconds([run for run in like if not run["failed"]], episodes)
+                to_go += left * (each or 0.0)
+            totals[0] += spent
+            totals[1] += to_go
+            hours = f"{spent / 3600:.1f} | {_probe(done)} | {to_go / 3600:.1f}"
+            lines.append(f"| {task} | {stage} | {sum(planned.values())} | {len(done)} | {hours} |")
+    lines.append(f"| all | | | | {totals[0] / 3600:.1f} | | {totals[1] / 3600:.1f} |")
+    lines += [
+        "",
+        f"Speed probe: the median of the runs' `speed_probe` before training (seconds; larger is slower); the "
+        f"reference folder's runs, from which rows not yet recorded are estimated, had {_probe(suite)}. An "
+        "estimate made from runs of a faster machine is low by the ratio of the probes.",
+    ]
+    return lines
+
+
 def run(
     protocol: str,
     stage: str,
@@ -222,6 +300,9 @@ def run(
     from benchmarks.harness import run_grid, write_references
     from benchmarks.report import write_report
 
+    if stage == "cost":
+        print("\n".join(cost_table(protocol, tasks, methods, results, RESULTS / "thesis")))
+        return
     for task in tasks:
         if stage in ("grid", "all"):
             run_grid(grid_specs(protocol, task, methods), results / "grid", jobs, max_slowdown=0)
@@ -239,7 +320,12 @@ def run(
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("protocol", choices=PROTOCOLS)
-    parser.add_argument("--stage", default="all", choices=["grid", "choose", "evaluate", "all"])
+    parser.add_argument(
+        "--stage",
+        default="all",
+        choices=["grid", "choose", "evaluate", "all", "cost"],
+        help="cost: print the runs planned and recorded, the core-hours spent and an estimate of the rest",
+    )
     parser.add_argument("--tasks", nargs="+", default=None, help="a subset of the thesis's tasks, in this order")
     parser.add_argument("--methods", nargs="+", default=None, help="a subset of the rows' methods")
     parser.add_argument(

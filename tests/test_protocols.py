@@ -135,3 +135,24 @@ def test_only_the_evaluation_checks_the_machine_speed(tmp_path, monkeypatch):
     protocols.run("as-ran", "grid", (TASK,), ("CAI",), tmp_path, 1, max_slowdown=1.5)
     protocols.run("as-ran", "evaluate", (TASK,), ("CAI",), tmp_path, 1, max_slowdown=1.5)
     assert checks == [("grid", 0), (tmp_path.name, 1.5)]
+
+
+def test_the_cost_table_counts_runs_and_estimates_the_rest_from_the_recorded_ones(tmp_path):
+    """Three of CAI gaussian's eight grid points recorded at 100 s (90 of training, 1 s an episode): the other
+    five are estimated at 100 s; its evaluation at 90 s of training plus 280 held-out episodes; the ε-greedy
+    row, with no run anywhere, from the task's recorded runs."""
+    specs = [s for s in protocols.grid_specs("as-ran", TASK, ("CAI",)) if s.exploration == "gaussian"][:3]
+    for spec in specs:
+        save_run(
+            tmp_path / "grid",
+            {"run_id": spec.run_id, "task": TASK, "label": spec.label, "failed": None, "seconds": 100.0,
+             "train_seconds": 90.0, "curve": [[100000, -1.0, 80.0]], "final_scores": [-1.0] * 10,
+             "probe_cpu_seconds": [0.1, 0.1]},
+        )  # fmt: skip
+    lines = protocols.cost_table("as-ran", (TASK,), ("CAI",), tmp_path, tmp_path / "no-suite")
+    grid, evaluation = lines[2].split(" | "), lines[3].split(" | ")
+    # grid: 16 planned (2 rows x 8), 3 recorded, 300 s spent; to go: 5 x 100 s + 8 x 100 s (the other row)
+    assert grid[2:] == ["16", "3", "0.1", "0.100", f"{1300 / 3600:.1f} |"]
+    # evaluation: 20 runs, each 90 s + (9 x 20 + 100) episodes x 1 s
+    assert evaluation[2:] == ["20", "0", "0.0", "–", f"{20 * (90 + 280) / 3600:.1f} |"]  # both rows from the grid
+    assert lines[-3].startswith("| all |")
