@@ -5,7 +5,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: demo smoke test docs lint mutation clean
+.PHONY: demo smoke test docs lint mutation install-check clean
 
 # --no-compile: pip leaves bytecode to the first import of each module, which compiles only what
 # is used; the set-up took 107-113 s with it and 193-210 s without (benchmarks/setup_time.sh,
@@ -29,6 +29,10 @@ test: $(STAMP)
 	$(VENV)/bin/mkdocs build --strict --site-dir $$(mktemp -d)
 	$(PY) -m pytest -q
 	$(VENV)/bin/ruff check .
+
+# Every extra installs what its commands import: the wheel into a fresh venv per extra (.ci/install_check.py).
+install-check: $(STAMP)
+	$(PY) .ci/install_check.py
 
 # The documentation site, built into site/ (strict: a warning or a broken link fails the build).
 docs: $(STAMP)
