@@ -22,6 +22,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -35,13 +36,19 @@ _Base.learn = lambda self, total_timesteps=0, *a, **k: _learn(self, min(total_ti
 """
 
 
-def run(command: list, cwd: Path, env: dict | None = None) -> None:
+class CheckFailed(Exception):
+    pass
+
+
+def run(command: list, cwd: Path, env: dict | None = None, log: list[str] | None = None) -> None:
     shown = " ".join(str(part) for part in command)
-    print(f"  $ {shown}", flush=True)
+    (log if log is not None else []).append(f"  $ {shown}")
+    if log is None:
+        print(f"  $ {shown}", flush=True)
     result = subprocess.run([str(part) for part in command], cwd=cwd, env=env, capture_output=True, text=True)
     if result.returncode != 0:
-        sys.stdout.write(result.stdout[-3000:] + result.stderr[-6000:])
-        raise SystemExit(f"install check failed: `{shown}` exited {result.returncode} (in {cwd})")
+        output = result.stdout[-3000:] + result.stderr[-6000:]
+        raise CheckFailed(f"{output}\ninstall check failed: `{shown}` exited {result.returncode} (in {cwd})")
 
 
 def readme_examples() -> list[str]:
@@ -56,44 +63,67 @@ def build(out: Path) -> Path:
     return wheel
 
 
-def environment(base: Path, extra: str, wheel: Path) -> tuple[Path, dict]:
+def environment(base: Path, extra: str, wheel: Path, log: list[str]) -> tuple[Path, dict]:
     venv = base / f"venv-{extra}"
-    run([sys.executable, "-m", "venv", venv], cwd=base)
+    run([sys.executable, "-m", "venv", venv], cwd=base, log=log)
     python = venv / "bin" / "python"
     pip = [python, "-m", "pip", "install", "--quiet", "--no-compile", "-c", ROOT / "constraints.txt"]
-    run([*pip, "torch==2.13.0"], cwd=base)
-    run([*pip, str(wheel) if extra == "none" else f"{wheel}[{extra}]"], cwd=base)
+    run([*pip, "torch==2.13.0"], cwd=base, log=log)
+    run([*pip, str(wheel) if extra == "none" else f"{wheel}[{extra}]"], cwd=base, log=log)
     env = {key: value for key, value in os.environ.items() if key not in ("PYTHONPATH", "VIRTUAL_ENV")}
     env.update(MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1")
     return python, env
 
 
-def check(extra: str, python: Path, env: dict, work: Path) -> None:
+def check(extra: str, python: Path, env: dict, work: Path, log: list[str]) -> None:
     examples = readme_examples()
     zoo = [python, "-m", "sb3_contcontrol.zoo"]
     task = ["--algo", "cai", "--env", "ThesisTracking-v0"]
     if extra == "none":
         (work / "quick_start.py").write_text(SHORT_LEARN + examples[0])
-        run([python, "quick_start.py"], cwd=work, env=env)
+        run([python, "quick_start.py"], cwd=work, env=env, log=log)
     elif extra == "zoo":
         (work / "zoo_example.py").write_text(SHORT_LEARN + examples[1])
-        run([python, "zoo_example.py"], cwd=work, env=env)
-        run([*zoo, "train", *task, "-n", STEPS, "--eval-freq", -1, "-f", "logs", "--seed", 0], cwd=work, env=env)
-        run([*zoo, "enjoy", *task, "-f", "logs", "-n", 100, "--no-render"], cwd=work, env=env)
-        run([*zoo, "record_video", *task, "-f", "logs", "-n", 50], cwd=work, env=env)
+        run([python, "zoo_example.py"], cwd=work, env=env, log=log)
+        run(
+            [*zoo, "train", *task, "-n", STEPS, "--eval-freq", -1, "-f", "logs", "--seed", 0],
+            cwd=work,
+            env=env,
+            log=log,
+        )
+        run([*zoo, "enjoy", *task, "-f", "logs", "-n", 100, "--no-render"], cwd=work, env=env, log=log)
+        run([*zoo, "record_video", *task, "-f", "logs", "-n", 50], cwd=work, env=env, log=log)
         optimize = ["-optimize", "--n-trials", 2, "-n", 200, "--n-evaluations", 1, "--eval-episodes", 1]
-        run([*zoo, "train", *task, *optimize, "--no-optim-plots", "-f", "study", "--seed", 100], cwd=work, env=env)
+        run(
+            [*zoo, "train", *task, *optimize, "--no-optim-plots", "-f", "study", "--seed", 100],
+            cwd=work,
+            env=env,
+            log=log,
+        )
     else:
         shutil.copytree(ROOT / "benchmarks", work / "benchmarks", ignore=shutil.ignore_patterns("results", "studies"))
         harness = [python, "-m", "benchmarks.harness", "--suite", "quick", "--tasks", "ThesisTracking-v0"]
         harness += ["--steps", STEPS]
         if extra == "bench":
-            run([*harness, "--methods", "CAI", "TD3", "--seeds", 1, "--results", "quick"], cwd=work, env=env)
+            run([*harness, "--methods", "CAI", "TD3", "--seeds", 1, "--results", "quick"], cwd=work, env=env, log=log)
             if not (work / "quick" / "report.md").exists():
                 raise SystemExit("install check failed: the harness wrote no report.md")
         else:
             ray = ["--methods", "CAI", "--seeds", 2, "--backend", "ray", "--no-report", "--results", "ray"]
-            run([*harness, *ray], cwd=work, env=env)
+            run([*harness, *ray], cwd=work, env=env, log=log)
+
+
+def one_extra(base: Path, extra: str, wheel: Path) -> tuple[list[str], str | None]:
+    """One extra's environment and checks: the commands run, and the failure (None: passed)."""
+    log = [f"extra {extra}: a fresh environment with {wheel.name}"]
+    try:
+        python, env = environment(base, extra, wheel, log)
+        work = base / f"work-{extra}"
+        work.mkdir()
+        check(extra, python, env, work, log)
+    except CheckFailed as error:
+        return log, f"extra {extra}: {error}"
+    return log, None
 
 
 def main(extras: list[str]) -> None:
@@ -105,13 +135,21 @@ def main(extras: list[str]) -> None:
         start = time.perf_counter()
         print("build and twine check", flush=True)
         (base / "dist").mkdir()
-        wheel = build(base / "dist")
-        for extra in extras or EXTRAS:
-            print(f"extra {extra}: a fresh environment with {wheel.name}", flush=True)
-            python, env = environment(base, extra, wheel)
-            work = base / f"work-{extra}"
-            work.mkdir()
-            check(extra, python, env, work)
+        try:
+            wheel = build(base / "dist")
+        except CheckFailed as error:
+            raise SystemExit(str(error)) from None
+        # The extras two at a time (the machine's two cores), each in its own environment and folder.
+        with ThreadPoolExecutor(max_workers=2) as pool:
+            futures = {pool.submit(one_extra, base, extra, wheel): extra for extra in extras or EXTRAS}
+            failures = []
+            for future in futures:
+                log, error = future.result()
+                print("\n".join(log), flush=True)
+                if error:
+                    failures.append(error)
+        if failures:
+            raise SystemExit("\n".join(failures))
         print(f"install check passed ({', '.join(extras or EXTRAS)}) in {time.perf_counter() - start:.0f} s")
     finally:
         shutil.rmtree(base, ignore_errors=True)
