@@ -416,3 +416,26 @@ def test_every_interpolating_actors_entry_names_its_actor_rule(algo, mode):
     for task, entry in load_yaml(config_file(algo, mode)).items():
         assert entry.get("actor_rule") in ("normalized", "gradient"), (algo, mode, task)
     assert InterpolatingActors("MlpPolicy", "ThesisTracking-v0").actor_rule == "gradient"
+
+
+def test_a_trial_that_diverges_is_pruned_and_the_study_goes_on(in_tmp, monkeypatch):
+    """rl-zoo3's objective prunes a trial that raises ValueError (what a NaN action raised in the env before
+    the learners checked it); a DivergenceError must be one, or the whole study stops at the first."""
+    import sb3_contcontrol.common.off_policy as off_policy
+
+    finite, calls = off_policy.all_finite, []
+
+    def first_trial_diverges(values):  # the first trial's first action is "not finite"
+        calls.append(1)
+        return len(calls) > 1 and finite(values)
+
+    monkeypatch.setattr(off_policy, "all_finite", first_trial_diverges)
+    storage = in_tmp / "study.log"
+    zoo("train", "--algo", "wf", "--env", "ThesisTracking-v0", "-optimize", "--n-trials", 2, "-n", 100,
+        "--n-evaluations", 1, "--eval-episodes", 1, "--seed", 100, "--storage", storage,
+        "--study-name", "diverging", "--no-optim-plots")  # fmt: skip
+    study = optuna.load_study(
+        study_name="diverging",
+        storage=optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(storage))),
+    )
+    assert [trial.state.name for trial in study.trials] == ["PRUNED", "COMPLETE"]

@@ -43,9 +43,12 @@ def all_finite(values: np.ndarray) -> bool:
     return math.isfinite(values.flat[0]) if values.size == 1 else bool(np.isfinite(values).all())
 
 
-class DivergenceError(FloatingPointError):
+class DivergenceError(FloatingPointError, ValueError):
     """A learner's values or parameters became NaN or infinite during ``learn()``: the message names the
-    method, the step, the quantity that was not finite, and the parameters that are not."""
+    method, the step, the quantity that was not finite, and the parameters that are not.
+
+    It is a ``ValueError`` too, as the environment's refusal of a NaN action was before the check, so code
+    that handles that keeps working: rl-zoo3's Optuna objective prunes the trial and the study goes on."""
 
 
 def linear_schedule(name: str, value: str) -> Schedule:
