@@ -93,22 +93,24 @@ def run_one(
     eval_episodes: int,
     overrides: dict | None = None,
     mode: str = "thesis",
+    threads: int = 1,
 ) -> dict:
     """Train and score one run; returns its record (final score, learning curve, wall time).
 
     ``overrides`` change the file's values (``env_kwargs`` the training env only: evaluation
-    always scores the default task).
+    always scores the default task). ``threads``: torch's thread count (0: torch's default, one a core).
     """
     import torch as th
 
-    th.set_num_threads(1)
+    if threads > 0:
+        th.set_num_threads(threads)
     model = build_model(method, env_id, seed, overrides, mode)
     evaluation = PeriodicEvaluation(env_id, eval_every=max(steps // 10, 1), n_episodes=eval_episodes)
     start = time.perf_counter()
     failure = None
     try:
         model.learn(steps, callback=evaluation)
-    except ValueError as error:  # a diverged run: NaN actions or values (the env and SB3 refuse them)
+    except (ValueError, FloatingPointError) as error:  # a diverged run (DivergenceError, or a NaN SB3 refuses)
         failure = f"diverged at step {model.num_timesteps}: {error}"
     final_scores = evaluation.history[-1][2] if evaluation.history and failure is None else []
     return {
@@ -119,6 +121,7 @@ def run_one(
         "mode": mode if method in THESIS_METHODS else None,
         "overrides": overrides or {},
         "settings": recorded_entry(method, env_id, overrides, mode),
+        **({"threads": threads} if threads != 1 else {}),
         "failed": failure,
         "final_score": float(np.mean(final_scores)) if final_scores else float("nan"),
         "final_scores": final_scores,
@@ -138,16 +141,19 @@ def key(record: dict) -> tuple:
         record.get("mode"),
         json.dumps(record["overrides"], sort_keys=True),
         json.dumps(record.get("settings"), sort_keys=True),
+        record.get("threads", 1),
     )
 
 
-def planned_key(method: str, task: str, seed: int, steps: int, mode: str, overrides: dict | None) -> tuple:
+def planned_key(
+    method: str, task: str, seed: int, steps: int, mode: str, overrides: dict | None, threads: int = 1
+) -> tuple:
     """The :func:`key` that the record of this run will have."""
     settings = recorded_entry(method, task, overrides, mode)
     mode_recorded = mode if method in THESIS_METHODS else None
     return key(
         {"method": method, "task": task, "seed": seed, "steps": steps, "mode": mode_recorded,
-         "overrides": overrides or {}, "settings": settings}
+         "overrides": overrides or {}, "settings": settings, "threads": threads}
     )  # fmt: skip
 
 
@@ -191,7 +197,9 @@ def summarize(records: list[dict]) -> str:
     """Markdown table: per task, method and settings, the final score and the best evaluation of each run."""
     groups: dict[tuple, list[dict]] = defaultdict(list)
     for record in records:
+        threads = record.get("threads", 1)
         label = " ".join(filter(None, (record["method"], record.get("mode"))))
+        label += "" if threads == 1 else f" ({threads or 'default'} threads)"
         groups[(record["task"], label, json.dumps(record["overrides"]), record["steps"])].append(record)
     lines = [
         "| task | method | settings | steps | seeds | final score (mean ± std) | best evaluation (mean) "
@@ -237,9 +245,14 @@ def main() -> None:
         type=assignment,
         help="training env keywords, e.g. reward_mode='\"failure\"'",
     )
+    parser.add_argument(
+        "--threads", type=int, default=1, help="torch threads per run (default 1, as the harness; 0: torch's own)"
+    )
     parser.add_argument("--out", type=Path, default=Path("results/learning.jsonl"))
     parser.add_argument("--summary", action="store_true", help="only print the table of what --out holds")
     args = parser.parse_args()
+    if args.threads < 0:
+        parser.error(f"--threads: expected 0 (torch's default) or a positive count, got {args.threads}")
 
     from sb3_contcontrol.zoo.config import ConfigError
 
@@ -255,14 +268,17 @@ def main() -> None:
                 for method in args.methods:
                     build_model(method, task, 0, overrides, args.mode).env.close()  # a bad key stops here
                     for seed in range(args.first_seed, args.first_seed + args.seeds):
-                        if planned_key(method, task, seed, args.steps, args.mode, overrides) not in done:
+                        planned = planned_key(method, task, seed, args.steps, args.mode, overrides, args.threads)
+                        if planned not in done:
                             todo.append((method, task, seed))
         except ConfigError as error:
             parser.exit(2, f"error: {error}\n")
         print(f"{len(todo)} runs to do ({len(done)} already in {args.out})", flush=True)
         with ProcessPoolExecutor(max_workers=args.jobs) as pool:
             futures = [
-                pool.submit(run_one, m, t, s, args.steps, args.eval_episodes, overrides or None, args.mode)
+                pool.submit(
+                    run_one, m, t, s, args.steps, args.eval_episodes, overrides or None, args.mode, args.threads
+                )
                 for m, t, s in todo
             ]
             for future in as_completed(futures):

@@ -65,8 +65,8 @@ def _same_value(value: Any) -> Any:
 
 
 def _identity(record_key: tuple) -> tuple:
-    *head, overrides, settings = record_key
-    return (*head, overrides, json.dumps(_same_value(json.loads(settings)), sort_keys=True))
+    *head, overrides, settings, threads = record_key
+    return (*head, overrides, json.dumps(_same_value(json.loads(settings)), sort_keys=True), threads)
 
 
 def shipped_runs(records: list[dict], method: str, task: str) -> list[dict]:

@@ -74,6 +74,23 @@ def test_learning_main_skips_finished_runs(tmp_path, monkeypatch, capsys):
     assert {json.loads(line)["seed"] for line in out.read_text().splitlines()} == {0, 1}
 
 
+def test_the_thread_count_is_part_of_a_runs_identity(tmp_path, monkeypatch):
+    """A run with torch's own thread count is recorded as such and is not taken for the one-thread run."""
+    import torch as th
+
+    out = tmp_path / "runs.jsonl"
+    base = ["learning", "--methods", "CAI", "--tasks", "ThesisTracking-v0", "--seeds", "1", "--steps", "100"]
+    base += ["--eval-episodes", "1", "--jobs", "1", "--out", str(out)]
+    default_threads = th.get_num_threads()
+    for threads in ("2", "1"):
+        monkeypatch.setattr(sys, "argv", [*base, "--threads", threads])
+        learning.main()
+    first, second = (json.loads(line) for line in out.read_text().splitlines())
+    assert first["threads"] == 2 and "threads" not in second
+    assert learning.key(first) != learning.key(second)
+    th.set_num_threads(default_threads)
+
+
 def test_learning_main_refuses_a_bad_key_before_any_run(tmp_path, monkeypatch, capsys):
     out = tmp_path / "runs.jsonl"
     argv = ["learning", "--methods", "CAI", "--tasks", "ThesisTracking-v0", "--set", "gamma=3", "--out", str(out)]
@@ -104,11 +121,13 @@ def test_new_methods_run_in_the_learning_benchmark(method):
         assert (model.actor_update_schedule(1.0) < 1.0) == (method == "IA-delayed")
 
 
-def test_a_diverging_run_is_recorded_as_failed(monkeypatch):
-    from sb3_contcontrol import CAI
+@pytest.mark.parametrize("error", ["ValueError", "DivergenceError"])
+def test_a_diverging_run_is_recorded_as_failed(monkeypatch, error):
+    """What the env raised on a NaN action before the learners checked, and what they raise now."""
+    from sb3_contcontrol import CAI, DivergenceError
 
     def diverge(self, *args, **kwargs):
-        raise ValueError("action contains NaN or inf: [nan]")
+        raise {"ValueError": ValueError, "DivergenceError": DivergenceError}[error]("action contains NaN or inf: [nan]")
 
     monkeypatch.setattr(CAI, "learn", diverge)
     record = learning.run_one("CAI", "ThesisTracking-v0", seed=0, steps=200, eval_episodes=1)

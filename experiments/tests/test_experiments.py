@@ -30,7 +30,7 @@ def test_targets_count_only_the_shipped_settings_and_judge_each_task():
     task, method = "ThesisCartPole-v0", "CAI"
 
     def record(seed, score, solved, **changes):
-        *_, overrides, settings = learning.planned_key(method, task, seed, targets.STEPS, "thesis", None)
+        *_, overrides, settings, _threads = learning.planned_key(method, task, seed, targets.STEPS, "thesis", None)
         settings = {**json.loads(settings), **changes}
         identity = {"method": method, "task": task, "seed": seed, "steps": targets.STEPS, "mode": "thesis"}
         return {
