@@ -4,6 +4,8 @@ evaluation seeds 0-9 and on held-out episodes that no tuning has seen.
     python -m benchmarks.protocols as-ran --jobs 2                       # grid, choice, evaluation
     python -m benchmarks.protocols as-ran --stage grid --tasks ThesisCartPole-v0
     python -m benchmarks.protocols as-ran --stage choose                 # writes RESULTS/chosen.json
+    python -m benchmarks.protocols tuned --jobs 2                        # studies, choice, evaluation
+    python -m benchmarks.protocols tuned --stage cost                    # trials and runs: spent, to go
     python -m benchmarks.report benchmarks/results/as-ran                # the report of what is recorded
 
 ``as-ran``: the thesis's variants as the thesis ran them, with its own choices and none of this
@@ -19,6 +21,12 @@ from 20,000), as are the reference controllers (``RESULTS/references.json``): ra
 best controller this project has (1: planned pursuit on the tracking tasks, the LQR controller on
 the cart pole), greedy and detour pursuit as named rows.
 
+``tuned``: the same rows, each chosen by an Optuna study of its own through rl-zoo3 with the same budget
+for every row (``study_command``: ``TUNED_TRIALS`` trials, no pruning, nothing queued, the task's full
+budget a trial, tuning seed 100 and the zoo's evaluation episodes), journals in
+``benchmarks/studies/tuned/``; the best trial's values (``RESULTS/chosen.json``) are then evaluated as
+above. Its stages are ``study``, ``choose`` and ``evaluate``.
+
 Runs are the harness's (``benchmarks.harness.run_grid``): one process each, resumable, recorded in
 ``RESULTS/grid/runs.jsonl`` (the grid) and ``RESULTS/runs.jsonl`` (the evaluation). The tasks are
 done one after the other, each to its evaluation, so a stopped command leaves whole tasks behind it.
@@ -30,6 +38,8 @@ import argparse
 import itertools
 import json
 import os
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -44,14 +54,16 @@ from benchmarks.configs import (
     TUNING_EPISODES,
     ConfigError,
     RunSpec,
+    config_path,
     select,
+    zoo_algo,
 )
 from benchmarks.records import load_runs, runs_file
 from sb3_contcontrol.zoo.config import load_yaml, shown
 
 HYPERPARAMS = Path(__file__).parent / "hyperparams"
 RESULTS = Path(__file__).parent / "results"
-PROTOCOLS = ("as-ran",)
+PROTOCOLS = ("as-ran", "tuned")
 TUNING_SEEDS = (100,)
 EVALUATION_SEEDS = tuple(range(10))
 CURVE_EPISODES, FINAL_EPISODES, TUNING_EPISODE_COUNT = 20, 100, 10
@@ -69,6 +81,10 @@ GRIDS: dict[str, dict[str, list[float]]] = {
     "baseline": {"learning_rate": [1e-4, 3e-4, 1e-3, 3e-3], "tau": [0.005, 0.02]},  # DDPG, TD3
 }
 GRID_SIZE = 8
+
+# The equal-budget protocol: every row's study has these many trials, none pruned, none queued.
+TUNED_TRIALS, TUNED_STARTUP_TRIALS = 8, 5
+STUDIES = Path(__file__).parent / "studies" / "tuned"
 
 
 def grid_kind(method: str) -> str:
@@ -98,7 +114,11 @@ def rows(methods: tuple[str, ...]) -> list[tuple[str, str | None, str | None]]:
 
 
 def protocol_file(protocol: str, method: str) -> Path:
-    """A method's file of the protocol (``benchmarks/hyperparams/PROTOCOL/{thesis,baselines}/ALGO.yml``)."""
+    """A method's file of the protocol: ``benchmarks/hyperparams/as-ran/{thesis,baselines}/ALGO.yml``, or for
+    ``tuned`` the shipped file (thesis mode's, or the baselines') whose values the study's search space
+    replaces."""
+    if protocol == "tuned":
+        return config_path(method, "thesis")
     if method in BASELINES:
         return HYPERPARAMS / protocol / "baselines" / f"{BASELINES[method]}.yml"
     return HYPERPARAMS / protocol / "thesis" / f"{THESIS_METHODS[method]}.yml"
@@ -156,6 +176,147 @@ def grid_specs(protocol: str, task: str, methods: tuple[str, ...]) -> list[RunSp
 def grid_score(run: dict[str, Any]) -> float:
     """A grid run's score for the choice: its final score on the tuning episodes; a diverged run scores -inf."""
     return -np.inf if run["failed"] or run["final_score"] is None else float(run["final_score"])
+
+
+# ---- the equal-budget protocol's studies --------------------------------------------------
+
+
+def study_name(row: tuple[str, str | None, str | None], task: str) -> str:
+    return f"tuned__{label(*row).replace(' ', '__')}__{task}"
+
+
+def study_journal(row: tuple[str, str | None, str | None], task: str) -> Path:
+    """A row's study on ``task``: ``benchmarks/studies/tuned/LABEL__TASK.log`` (kept gzipped, ``.log.gz``)."""
+    return STUDIES / f"{label(*row).replace(' ', '__')}__{task}.log"
+
+
+def study_command(row: tuple[str, str | None, str | None], task: str, logs: Path) -> list[str]:
+    """The row's study through rl-zoo3: its search space (the zoo's sampler for DDPG and TD3, this package's
+    for the thesis's methods, with the row's exploration), ``TUNED_TRIALS`` trials with TPE after
+    ``TUNED_STARTUP_TRIALS`` random ones, no pruning and no queued trial, each trial the task's full budget
+    scored at its end on ``TUNING_EPISODE_COUNT`` episodes of the zoo's evaluation env. The zoo seeds its
+    generators once from tuning seed 100 (its trials are not seeded one by one), so the trials' episodes
+    come from there, never from the held-out episodes' seeds."""
+    method, exploration, _ = row
+    path = protocol_file("tuned", method)
+    steps = int(load_yaml(path)[task]["n_timesteps"])
+    command = [
+        sys.executable, "-m", "sb3_contcontrol.zoo", "train", "--algo", zoo_algo(method), "--env", task,
+        "--conf-file", str(path), "-optimize", "--max-total-trials", str(TUNED_TRIALS), "-n", str(steps),
+        "--n-evaluations", "1", "--n-startup-trials", str(TUNED_STARTUP_TRIALS),
+        "--eval-episodes", str(TUNING_EPISODE_COUNT), "--seed", str(TUNING_SEEDS[0]), "--num-threads", "1",
+        "--sampler", "tpe", "--pruner", "none", "--storage", str(study_journal(row, task)),
+        "--study-name", study_name(row, task), "--no-optim-plots", "-f", str(logs), "--verbose", "0",
+    ]  # fmt: skip
+    if exploration is not None:
+        command += ["-params", f"exploration:{exploration!r}"]
+    return command
+
+
+def _load_study(row: tuple[str, str | None, str | None], task: str) -> Any:
+    """The row's study on ``task``, or None when it has not begun."""
+    import optuna
+
+    from benchmarks.tune import unpack
+
+    path = study_journal(row, task)
+    unpack(path)
+    if not path.exists():
+        return None
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    try:
+        return optuna.load_study(study_name=study_name(row, task), storage=storage)
+    except KeyError:
+        return None
+
+
+def counted_trials(study: Any) -> list[Any]:
+    """The trials that count toward the budget: finished, or pruned (in this protocol only a diverged trial
+    is: rl-zoo3 prunes a trial that raises ``ValueError``, as :class:`~sb3_contcontrol.DivergenceError` is)."""
+    from optuna.trial import TrialState
+
+    return [trial for trial in study.trials if trial.state in (TrialState.COMPLETE, TrialState.PRUNED)]
+
+
+def best_values(algo: str, study: Any) -> tuple[Any, dict[str, Any]] | None:
+    """The study's best finished trial (ties: the first) and its values as a file's entry writes them (the
+    algorithm's converter, ``policy_kwargs`` as text); None when no trial finished."""
+    from optuna.trial import TrialState
+    from rl_zoo3.hyperparams_opt import HYPERPARAMS_CONVERTER
+
+    from sb3_contcontrol.zoo import register
+    from sb3_contcontrol.zoo.config import policy_kwargs_text
+
+    finished = [trial for trial in study.trials if trial.state == TrialState.COMPLETE]
+    if not finished:
+        return None
+    best = max(finished, key=lambda trial: (trial.value, -trial.number))
+    register()
+    values = dict(HYPERPARAMS_CONVERTER[algo](best.params))
+    if "noise_type" in values and values["noise_type"] is None:
+        # rl-zoo3's sampler adds no noise then, so the trial kept the file's own: so does the entry.
+        values.pop("noise_type")
+        values.pop("noise_std", None)
+    if isinstance(values.get("policy_kwargs"), dict):
+        values["policy_kwargs"] = policy_kwargs_text(values["policy_kwargs"])
+    return best, values
+
+
+def run_studies(task: str, methods: tuple[str, ...], jobs: int | None, logs: Path) -> None:
+    """Every row's study on ``task`` brought to ``TUNED_TRIALS`` counted trials, ``jobs`` studies at once (each
+    one process, one trial at a time). A study stopped part-way goes on from its journal: the trial it left
+    running is marked failed and does not count."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from benchmarks.tune import fail_stale_trials, pack
+
+    def one(row: tuple[str, str | None, str | None]) -> str:
+        path = study_journal(row, task)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        _load_study(row, task)  # unpacks the journal
+        fail_stale_trials(path)
+        with path.with_suffix(".out").open("a") as log:
+            result = subprocess.run(study_command(row, task, logs), stdout=log, stderr=log)
+        pack(path)
+        study = _load_study(row, task)
+        counted = len(counted_trials(study)) if study is not None else 0
+        return f"{study_name(row, task)}: exit {result.returncode}, {counted}/{TUNED_TRIALS} trials"
+
+    todo = []
+    for row in rows(methods):
+        study = _load_study(row, task)
+        if study is None or len(counted_trials(study)) < TUNED_TRIALS:
+            todo.append(row)
+    print(f"{task}: {len(todo)} studies to run", flush=True)
+    with ThreadPoolExecutor(max_workers=jobs or os.cpu_count() or 1) as pool:
+        for line in pool.map(one, todo):
+            print(line, flush=True)
+
+
+def choose_tuned(task: str, methods: tuple[str, ...], results: Path) -> dict[str, Any]:
+    """Each row's best trial, for the rows whose study has its ``TUNED_TRIALS`` counted trials on ``task``;
+    merged into ``RESULTS/chosen.json``."""
+    path = results / "chosen.json"
+    chosen = json.loads(path.read_text()) if path.exists() else {}
+    for row in rows(methods):
+        study = _load_study(row, task)
+        if study is None or len(counted_trials(study)) < TUNED_TRIALS:
+            continue
+        found = best_values(zoo_algo(row[0]), study)
+        if found is None:
+            print(f"{study_name(row, task)}: no trial finished (every one diverged): not evaluated", flush=True)
+            continue
+        best, values = found
+        chosen.setdefault(task, {})[label(*row)] = {
+            "trial": best.number,
+            "tuning_score": best.value,
+            "values": values,
+            "trials": len(counted_trials(study)),
+            "study": str(study_journal(row, task).relative_to(STUDIES.parent.parent)) + ".gz",
+        }
+    results.mkdir(parents=True, exist_ok=True)
+    write_json(path, chosen)
+    return chosen
 
 
 def choose(protocol: str, task: str, methods: tuple[str, ...], results: Path) -> dict[str, Any]:
@@ -226,16 +387,59 @@ def _seconds(runs: list[dict[str, Any]], episodes: int) -> float | None:
     return float(np.median([run["train_seconds"] for run in timed]) + episodes * np.median(per_episode or [0.0]))
 
 
+def _seconds_to_go(
+    lab: str, count: int, done: list[dict], protocol_runs: list[dict], suite: list[dict], episodes: int
+) -> float:
+    """The estimated seconds of row ``lab``'s runs not yet recorded in one task and stage (``count`` planned,
+    ``done`` the stage's recorded runs of the task), from the first of these with a finished run: the row's
+    runs of the stage; its runs of the other stage (``protocol_runs``, the task's); the ``suite``'s of the
+    row; the stage's of any row; the task's."""
+    mine = [run for run in done if run["label"] == lab]
+    left = count - len(mine)
+    if left <= 0:
+        return 0.0
+    candidates = (
+        mine,
+        [run for run in protocol_runs if run["label"] == lab],
+        [run for run in suite if run["label"] == lab],
+        done,
+        protocol_runs,
+    )
+    like = next((runs for runs in candidates if any(not run["failed"] for run in runs)), [])
+    return left * (_seconds([run for run in like if not run["failed"]], episodes) or 0.0)
+
+
+def _trial_records(tasks: tuple[str, ...], methods: tuple[str, ...]) -> list[dict[str, Any]]:
+    """The tuned protocol's counted trials as the cost table reads runs: task, label, wall seconds."""
+    records = []
+    for task in tasks:
+        for row in rows(methods):
+            study = _load_study(row, task)
+            for trial in counted_trials(study) if study is not None else []:
+                seconds = trial.duration.total_seconds() if trial.duration is not None else None
+                failed = None if trial.state.name == "COMPLETE" else "pruned (diverged)"
+                records.append(
+                    {"task": task, "label": label(*row), "seconds": seconds, "train_seconds": seconds,
+                     "failed": failed, "curve": []}
+                )  # fmt: skip
+    return records
+
+
 def cost_table(
     protocol: str, tasks: tuple[str, ...], methods: tuple[str, ...], results: Path, reference: Path
 ) -> list[str]:
-    """The protocol's cost: per task and stage, the runs planned and recorded, the core-hours the recorded
-    runs took (their wall seconds, one run a core) and an estimate of the rest. A run not yet recorded is
-    estimated, with the evaluation episodes its stage scores, from the first of these that has a finished
-    run: the recorded runs of its row, task and stage; of its row and task in the other stage; the
+    """The protocol's cost: per task and stage, the runs (a study's: trials) planned and recorded, the
+    core-hours the recorded ones took (their wall seconds, one a core) and an estimate of the rest. A run not
+    yet recorded is estimated, with the evaluation episodes its stage scores, from the first of these that has
+    a finished run: the recorded runs of its row, task and stage; of its row and task in the other stage; the
     ``reference`` folder's runs of its row and task (a suite's); the task's recorded runs of the stage;
     the task's recorded runs."""
-    recorded = {"grid": load_runs(results / "grid"), "evaluation": load_runs(results)}
+    if protocol == "tuned":
+        first, per_row = "study", TUNED_TRIALS
+        recorded = {first: _trial_records(tasks, methods), "evaluation": load_runs(results)}
+    else:
+        first, per_row = "grid", GRID_SIZE * len(TUNING_SEEDS)
+        recorded = {first: load_runs(results / "grid"), "evaluation": load_runs(results)}
     suite = load_runs(reference) if runs_file(reference).exists() else []
     points = CURVE_EPISODES * 9 + FINAL_EPISODES  # nine curve points, then the final one
     lines = [
@@ -246,28 +450,16 @@ def cost_table(
     for task in tasks:
         labels = [label(*row) for row in rows(methods)]
         for stage, planned, episodes in (
-            ("grid", {lab: GRID_SIZE * len(TUNING_SEEDS) for lab in labels}, TUNING_EPISODE_COUNT),
+            (first, {lab: per_row for lab in labels}, TUNING_EPISODE_COUNT),
             ("evaluation", {lab: len(EVALUATION_SEEDS) for lab in labels}, points),
         ):
             done = [run for run in recorded[stage] if run["task"] == task and run["label"] in planned]
             spent = sum(run["seconds"] for run in done if run.get("seconds"))
-            to_go = 0.0
-            for lab, count in planned.items():
-                mine = [run for run in done if run["label"] == lab]
-                left = count - len(mine)
-                if left <= 0:
-                    continue
-                protocol_runs = [run for runs in recorded.values() for run in runs if run["task"] == task]
-                candidates = (
-                    mine,  # this row, task and stage
-                    [run for run in protocol_runs if run["label"] == lab],  # this row and task, the other stage
-                    [run for run in suite if run["task"] == task and run["label"] == lab],
-                    done,  # this task and stage, any row
-                    protocol_runs,
-                )
-                like = next((runs for runs in candidates if any(not run["failed"] for run in runs)), [])
-                each = _seconds([run for run in like if not run["failed"]], episodes)
-                to_go += left * (each or 0.0)
+            protocol_runs = [run for runs in recorded.values() for run in runs if run["task"] == task]
+            task_suite = [run for run in suite if run["task"] == task]
+            to_go = sum(
+                _seconds_to_go(lab, count, done, protocol_runs, task_suite, episodes) for lab, count in planned.items()
+            )
             totals[0] += spent
             totals[1] += to_go
             hours = f"{spent / 3600:.1f} | {_probe(done)} | {to_go / 3600:.1f}"
@@ -291,7 +483,8 @@ def run(
     jobs: int | None,
     max_slowdown: float | None = 1.5,
 ) -> None:
-    """Do ``stage`` (grid, choose, evaluate, or all three) of ``protocol`` for ``tasks``, one task after another.
+    """Do ``stage`` of ``protocol`` for ``tasks``, one task after another: ``grid`` (as-ran) or ``study``
+    (tuned), ``choose``, ``evaluate``, or ``all`` three; ``cost`` prints the cost table instead.
 
     :param max_slowdown: the evaluation's check of the machine's speed against its saved runs
         (``benchmarks.harness.check_machine_speed``; 0: none). The grid has none: a grid run is used
@@ -304,10 +497,15 @@ def run(
         print("\n".join(cost_table(protocol, tasks, methods, results, RESULTS / "thesis")))
         return
     for task in tasks:
-        if stage in ("grid", "all"):
+        if stage in ("grid", "all") and protocol == "as-ran":
             run_grid(grid_specs(protocol, task, methods), results / "grid", jobs, max_slowdown=0)
+        if stage in ("study", "all") and protocol == "tuned":
+            run_studies(task, methods, jobs, Path("results") / "tune-logs")
         if stage in ("choose", "all"):
-            choose(protocol, task, methods, results)
+            if protocol == "tuned":
+                choose_tuned(task, methods, results)
+            else:
+                choose(protocol, task, methods, results)
         if stage in ("evaluate", "all"):
             write_references(results, [task], episodes=FINAL_EPISODES, seed=HELD_OUT_EPISODES, bounds=True)
             specs = evaluation_specs(protocol, task, methods, results)
@@ -323,8 +521,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument(
         "--stage",
         default="all",
-        choices=["grid", "choose", "evaluate", "all", "cost"],
-        help="cost: print the runs planned and recorded, the core-hours spent and an estimate of the rest",
+        choices=["grid", "study", "choose", "evaluate", "all", "cost"],
+        help="grid: as-ran's; study: tuned's; cost: print the runs planned and recorded, the core-hours spent "
+        "and an estimate of the rest",
     )
     parser.add_argument("--tasks", nargs="+", default=None, help="a subset of the thesis's tasks, in this order")
     parser.add_argument("--methods", nargs="+", default=None, help="a subset of the rows' methods")
@@ -340,6 +539,9 @@ def main(argv: list[str] | None = None) -> None:
         "made (0: no check; the grid is never checked)",
     )
     args = parser.parse_args(argv)
+    first = {"as-ran": "grid", "tuned": "study"}[args.protocol]
+    if args.stage in ("grid", "study") and args.stage != first:
+        parser.error(f"--stage {args.stage}: the {args.protocol} protocol's first stage is {first}")
     try:
         tasks = select(args.tasks, THESIS_TASKS, "task")
         methods = select(args.methods, (*THESIS_METHODS, *AS_RAN_BASELINES), "method")

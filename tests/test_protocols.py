@@ -156,3 +156,93 @@ def test_the_cost_table_counts_runs_and_estimates_the_rest_from_the_recorded_one
     # evaluation: 20 runs, each 90 s + (9 x 20 + 100) episodes x 1 s
     assert evaluation[2:] == ["20", "0", "0.0", "–", f"{20 * (90 + 280) / 3600:.1f} |"]  # both rows from the grid
     assert lines[-3].startswith("| all |")
+
+
+# ---- the equal-budget protocol -------------------------------------------------------------
+
+
+def _flag(command, name):
+    return command[command.index(name) + 1]
+
+
+def test_every_tuned_row_gets_the_same_study_budget():
+    """The same trial count, steps, sampler, pruner (none), tuning seed and tuning episodes for every row;
+    the ε-greedy rows search ε's schedule, DDPG and TD3 rl-zoo3's own space."""
+    commands = {
+        protocols.label(*row): protocols.study_command(row, TASK, protocols.Path("logs"))
+        for row in protocols.rows((*THESIS_METHODS, *protocols.AS_RAN_BASELINES))
+    }
+    assert len(commands) == 16
+    for name, command in commands.items():
+        budget = [_flag(command, flag) for flag in ("--max-total-trials", "-n", "--n-startup-trials", "--pruner")]
+        assert budget == [str(protocols.TUNED_TRIALS), "100000", str(protocols.TUNED_STARTUP_TRIALS), "none"], name
+        assert [_flag(command, flag) for flag in ("--seed", "--eval-episodes", "--n-evaluations")] == ["100", "10", "1"]
+    assert _flag(commands["CAI epsilon_greedy thesis"], "-params") == "exploration:'epsilon_greedy'"
+    assert _flag(commands["TD3"], "--algo") == "td3" and "-params" not in commands["TD3"]
+    assert _flag(commands["TD3"], "--conf-file").endswith("baselines/td3.yml")
+
+
+def test_the_best_trial_becomes_an_entry_that_keeps_the_trials_noise():
+    """rl-zoo3's TD3 sampler adds no action noise when it draws noise_type None, so the trial ran with the
+    file's: the entry must then leave the file's noise alone, not pass noise_std to TD3."""
+    import optuna
+
+    distributions = {
+        "one_minus_gamma": optuna.distributions.FloatDistribution(1e-4, 0.03, log=True),
+        "batch_size_pow": optuna.distributions.IntDistribution(2, 11),
+        "learning_rate": optuna.distributions.FloatDistribution(1e-5, 0.002, log=True),
+        "train_freq": optuna.distributions.IntDistribution(1, 10),
+        "tau": optuna.distributions.FloatDistribution(0.001, 0.08, log=True),
+        "noise_type": optuna.distributions.CategoricalDistribution(["ornstein-uhlenbeck", "normal", None]),
+        "noise_std": optuna.distributions.FloatDistribution(0, 0.5),
+        "net_arch": optuna.distributions.CategoricalDistribution(["small", "medium", "big"]),
+    }
+    study = optuna.create_study(direction="maximize")
+    for value, noise in ((1.0, None), (2.0, "normal"), (2.0, None)):
+        params = {"one_minus_gamma": 0.01, "batch_size_pow": 8, "learning_rate": 1e-3, "train_freq": 2, "tau": 0.01,
+                  "noise_type": noise, "noise_std": 0.2, "net_arch": "small"}  # fmt: skip
+        study.add_trial(optuna.trial.create_trial(params=params, distributions=distributions, value=value))
+    best, values = protocols.best_values("td3", study)
+    assert best.number == 1  # the first of the two best
+    assert values["noise_type"] == "normal" and values["noise_std"] == 0.2 and values["gradient_steps"] == 2
+    assert values["policy_kwargs"] == "dict(net_arch=[64, 64])" and values["batch_size"] == 256
+    study.add_trial(optuna.trial.create_trial(params={**params, "noise_type": None}, distributions=distributions,
+                                              value=3.0))  # fmt: skip
+    assert not {"noise_type", "noise_std"} & set(protocols.best_values("td3", study)[1])
+
+
+def test_the_tuned_protocol_end_to_end_on_a_tiny_budget(tmp_path, monkeypatch):
+    """One study of one trial through rl-zoo3 (200 steps, ε-greedy), its choice and its evaluation: the
+    evaluated model has the best trial's values, ε exploration included, and no trial was queued."""
+    from benchmarks.models import make_model
+
+    files = tmp_path / "hyperparams"
+    files.mkdir()
+    shipped = protocols.config_path("CAI", "thesis")
+    (files / "cai.yml").write_text(shipped.read_text().replace("n_timesteps: 100000", "n_timesteps: 200"))
+    monkeypatch.setattr(protocols, "config_path", lambda method, mode: files / "cai.yml")
+    monkeypatch.setattr(protocols, "STUDIES", tmp_path / "studies")
+    monkeypatch.setattr(protocols, "TUNED_TRIALS", 1)
+    monkeypatch.setattr(protocols, "TUNED_STARTUP_TRIALS", 1)
+    monkeypatch.setattr(protocols, "EVALUATION_SEEDS", (0,))
+    monkeypatch.setattr(protocols, "EXPLORATIONS", ("epsilon_greedy",))
+    monkeypatch.chdir(tmp_path)
+    results = tmp_path / "results"
+    protocols.main(["tuned", "--tasks", TASK, "--methods", "CAI", "--results", str(results), "--jobs", "1"])
+    row = ("CAI", "epsilon_greedy", "thesis")
+    (trial,) = protocols._load_study(row, TASK).trials
+    assert trial.state.name == "COMPLETE" and not {"shipped", "enqueued"} & set(trial.user_attrs)
+    assert {"exploration_final_eps", "exploration_fraction"} <= set(
+        trial.params
+    ) and "exploration_std" not in trial.params
+    assert (tmp_path / "studies" / f"{protocols.study_journal(row, TASK).name}.gz").exists()  # kept gzipped
+    chosen = json.loads((results / "chosen.json").read_text())[TASK]["CAI epsilon_greedy thesis"]
+    assert chosen["trial"] == 0 and chosen["tuning_score"] == trial.value and chosen["trials"] == 1
+    (evaluation,) = load_runs(results)
+    assert evaluation["seed"] == 0 and evaluation["eval_seed"] == HELD_OUT_EPISODES
+    specs = protocols.evaluation_specs("tuned", TASK, ("CAI",), results)
+    spec = next(spec for spec in specs if spec.run_id == evaluation["run_id"])
+    model = make_model(spec)
+    assert model.exploration == "epsilon_greedy"
+    assert model.exploration_final_eps == pytest.approx(trial.params["exploration_final_eps"])
+    assert model.gamma == pytest.approx(1 - trial.params["one_minus_gamma"])

@@ -31,6 +31,20 @@ def mean_reward_per_step(env_id, make_policy, seeds):
     return float(np.mean(scores))
 
 
+def blocked_steps(env, policy, seeds):
+    """The episodes of ``seeds`` in which the wall cancelled some of ``policy``'s moves: seed -> how many."""
+    blocked = {}
+    for seed in seeds:
+        observation, _ = env.reset(seed=seed)
+        done = False
+        while not done:
+            observation, _, terminated, truncated, info = env.step(policy.predict(observation)[0])
+            if info["blocked"]:
+                blocked[seed] = blocked.get(seed, 0) + 1
+            done = terminated or truncated
+    return blocked
+
+
 @pytest.mark.parametrize("env_id", ["ThesisTracking-v0", "ThesisTrackingObstacle-v0"])
 def test_greedy_pursuit_far_better_than_random(env_id):
     seeds = range(5)
@@ -45,15 +59,7 @@ def test_greedy_pursuit_far_better_than_random(env_id):
 def test_detour_pursuit_goes_round_the_wall():
     env = gym.make("ThesisTrackingObstacle-v0")
     detour, greedy = DetourPursuitPolicy(env), GreedyPursuitPolicy(env)
-    blocked = 0
-    for seed in range(5):
-        observation, _ = env.reset(seed=seed)
-        done = False
-        while not done:
-            observation, _, terminated, truncated, info = env.step(detour.predict(observation)[0])
-            blocked += info["blocked"]
-            done = terminated or truncated
-    assert blocked == 0  # greedy pursuit is blocked on about a third of the steps
+    assert blocked_steps(env, detour, range(5)) == {}  # greedy pursuit is blocked on about a third of the steps
     assert mean_reward_per_step(env.spec.id, DetourPursuitPolicy, range(5)) > -0.5
     assert mean_reward_per_step(env.spec.id, GreedyPursuitPolicy, range(5)) < -1.5
     # Below the wall's middle with the target straight above it, the way round is sideways, not up.
@@ -86,16 +92,7 @@ def test_planned_pursuit_move_is_the_closest_reachable_point():
 @pytest.mark.parametrize("env_id", ["ThesisTracking-v0", "ThesisTrackingObstacle-v0"])
 def test_planned_pursuit_beats_the_pursuit_heuristics_and_never_hits_the_wall(env_id):
     env = gym.make(env_id)
-    planned = PlannedPursuitPolicy(env)
-    blocked = 0
-    for seed in range(5):
-        observation, _ = env.reset(seed=seed)
-        done = False
-        while not done:
-            observation, _, terminated, truncated, info = env.step(planned.predict(observation)[0])
-            blocked += info["blocked"]
-            done = terminated or truncated
-    assert blocked == 0
+    assert blocked_steps(env, PlannedPursuitPolicy(env), range(5)) == {}
     seeds = range(20)
     score = mean_reward_per_step(env_id, PlannedPursuitPolicy, seeds)
     assert score > mean_reward_per_step(env_id, DetourPursuitPolicy, seeds) + 0.005
@@ -106,14 +103,7 @@ def test_planned_pursuit_moves_straight_where_a_per_axis_move_would_enter_the_wa
     """Seeds 57, 165 and 187 are the episodes of the first 200 where the per-axis move toward a corner
     of the detour ends inside the wall; without the straight fallback the env cancels those moves."""
     env = gym.make("ThesisTrackingObstacle-v0")
-    planned = PlannedPursuitPolicy(env)
-    for seed in (57, 165, 187):
-        observation, _ = env.reset(seed=seed)
-        done = False
-        while not done:
-            observation, _, terminated, truncated, info = env.step(planned.predict(observation)[0])
-            assert not info["blocked"], f"seed {seed}: a move into the wall"
-            done = terminated or truncated
+    assert blocked_steps(env, PlannedPursuitPolicy(env), (57, 165, 187)) == {}
 
 
 def test_detour_pursuit_is_greedy_pursuit_without_a_wall():
