@@ -436,6 +436,36 @@ def claim_rows(matrices: dict[str, np.ndarray]) -> list[dict[str, Any]]:
     return rows
 
 
+def headline(
+    estimates: dict[str, dict[str, tuple[float, float, float]]],
+    per_task: dict[str, int],
+    rows: list[dict[str, Any]],
+    episodes: str,
+) -> list[str]:
+    """The report's first section: each row's aggregate IQM with its interval, best first, and how many of
+    each claim's comparisons hold, are reversed, are not settled or get no verdict (the sections below have
+    the definitions and each comparison)."""
+    lines = [
+        "## Headline",
+        "",
+        "Normalised final scores (0: the random policy, 1: the task's reference controller), interquartile mean "
+        "over all runs and tasks with its 95% interval; the claims' verdicts after Holm's correction. The "
+        f"sections below define each and give every comparison. {episodes}",
+        "",
+        "| row | runs per task | IQM [interval] |",
+        "|---|---|---|",
+    ]
+    for label in sorted(estimates, key=lambda label: -estimates[label]["iqm"][0]):
+        lines.append(f"| {label} | {per_task[label]} | {_interval_text(estimates[label]['iqm'])} |")
+    if rows:
+        kinds = ("holds", "reversed", "not settled", "no verdict")
+        lines += ["", "| claim | " + " | ".join(kinds) + " |", "|---|" + "---|" * len(kinds)]
+        for claim in dict.fromkeys(row["claim"] for row in rows):
+            verdicts = [row["verdict"].split(" (")[0] for row in rows if row["claim"] == claim]
+            lines.append(f"| {claim} | " + " | ".join(str(verdicts.count(kind)) for kind in kinds) + " |")
+    return [*lines, ""]
+
+
 def _runs_text(runs: dict[str, int]) -> str:
     """How many runs per task the aggregate view takes of each label, the most common count first."""
     counts = Counter(runs.values())
@@ -458,7 +488,8 @@ def across_tasks(
         return []
     per_task = {label: matrix.shape[0] for label, matrix in matrices.items()}
     estimates = statistics.aggregates(matrices)
-    lines = [
+    rows = claim_rows(matrices)
+    lines = headline(estimates, per_task, rows, episodes_text(runs)) + [
         "## All tasks together",
         "",
         f"Final scores normalised per task between the random policy (0) and the reference controller (1: "
@@ -481,7 +512,6 @@ def across_tasks(
         draw.aggregate(estimates, figures / "figures" / "aggregate.png")
         draw.profiles(matrices, figures / "figures" / "profiles.png")
         lines += ["", "![Aggregate scores](figures/aggregate.png)", "", "![Performance profiles](figures/profiles.png)"]
-    rows = claim_rows(matrices)
     lines += ["", "## The thesis's claims", ""]
     if not rows:
         lines += ["This grid has none of the pairs the claims compare.", ""]
@@ -633,7 +663,7 @@ def build_report(results: Path, figures: bool = True) -> str:
         "# Benchmark report" + (f": the {protocol} protocol" if protocol else ""),
         "",
         f"{len(runs)} runs ({failed} diverged) on {len(by_task)} tasks, from {len(sittings)} harness sitting(s); "
-        f"made by `python -m benchmarks.report` from the saved runs. {episodes_text(runs)}",
+        "made by `python -m benchmarks.report` from the saved runs.",
         "",
         machine_speed(runs),
         "",
@@ -641,7 +671,10 @@ def build_report(results: Path, figures: bool = True) -> str:
     measurements = compute_axis.read(results)
     axis = compute_axis.per_step(measurements)
     lines += [compute_paragraph(measurements, sorted(by_task), runs), ""]
-    lines += across_tasks(runs, references, results if figures else None)
+    across = across_tasks(runs, references, results if figures else None)
+    if not across:  # no headline to say it
+        lines[2] += " " + episodes_text(runs)
+    lines += across
     for task in [task for task in TASKS if task in by_task]:
         figure = None
         if figures:
