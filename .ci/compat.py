@@ -7,7 +7,7 @@ the newest versions its bounds allow, each in a fresh virtual environment.
 Each environment gets torch 2.13.0 (the build on this machine's disk: the only torch that has been run),
 then the clone in editable mode with the ``zoo`` extra, pinned to the combination (``oldest``: every lower
 bound of pyproject.toml; ``newest``: no pins, so pip takes the newest release inside the upper bounds).
-The tests: the differential test of the copied SB3 loop and the closed-form gradients
+The tests: thesis mode on SB3's own loop and the closed-form gradients
 (tests/test_closed_form.py), save and load with the saved-model fixtures (tests/test_save_load.py), the
 recorded fingerprints (tests/test_fingerprints.py) and the zoo (tests/test_zoo.py). It prints the versions
 each environment got and the pytest summary; docs/reproducibility.md records the results.

@@ -181,43 +181,35 @@ def test_wire_fittings_closed_form_and_autograd_updates_learn_the_same_numbers(s
         assert th.equal(a, b)
 
 
-def test_the_thesis_mode_loop_calls_back_and_learns_as_sb3s_one_step_rollouts():
-    """The thesis-mode collection loop against SB3's own collect_rollouts (one step, then train())."""
+def test_thesis_mode_runs_sb3s_own_loop_and_updates_after_every_step():
+    """Thesis mode has no collection loop of its own: SB3's collect_rollouts collects one step a call, then
+    learn() updates once, from the step after learning_starts on, and a callback that returns False stops it."""
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 
-    from sb3_contcontrol import CAI
+    from sb3_contcontrol import ADHDP, CAI, InterpolatingActors, WireFitting
+
+    for cls in (CAI, ADHDP, InterpolatingActors, WireFitting):
+        assert cls.collect_rollouts is OffPolicyAlgorithm.collect_rollouts
 
     class Record(BaseCallback):
         def __init__(self):
             super().__init__()
-            self.events = []
-
-        def _on_rollout_start(self):
-            self.events.append(("start", self.num_timesteps))
+            self.updates = []
 
         def _on_step(self):
-            self.events.append(("step", self.num_timesteps, tuple(self.locals["dones"]), self.model._n_updates))
+            self.updates.append((self.num_timesteps, self.model._n_updates))
             return self.num_timesteps < 260  # stops the run, as a callback may
 
-        def _on_rollout_end(self):
-            self.events.append(("end", self.num_timesteps, self.model._episode_num, self.model._n_updates))
-
-    runs = []
-    for sb3_loop in (False, True):
-        env = make_vec_env("ThesisCartPole-v0", n_envs=2, seed=1, env_kwargs={"reward_mode": "survival"})
-        model = CAI("MlpPolicy", env, seed=1, **{**CAI.presets["thesis"], "learning_starts": 7})
-        if sb3_loop:
-            model.collect_rollouts = OffPolicyAlgorithm.collect_rollouts.__get__(model)
-        record = Record()
-        model.learn(200, callback=record, log_interval=1)
-        model.learn(200, callback=record, reset_num_timesteps=False)  # stopped by the callback at 260
-        runs.append((record.events, [p.detach().clone() for p in model.policy.parameters()], model.num_timesteps))
-    (events, params, steps), (sb3_events, sb3_params, sb3_steps) = runs
-    assert events == sb3_events and steps == sb3_steps == 260
-    for a, b in zip(params, sb3_params, strict=True):
-        assert th.equal(a, b)
+    env = make_vec_env("ThesisCartPole-v0", n_envs=2, seed=1, env_kwargs={"reward_mode": "survival"})
+    model = CAI("MlpPolicy", env, seed=1, **{**CAI.presets["thesis"], "learning_starts": 7})
+    record = Record()
+    model.learn(200, callback=record)
+    model.learn(200, callback=record, reset_num_timesteps=False)
+    # the updates made before step N: one after each earlier step past learning_starts (2 envs a step)
+    expected = [(n, sum(1 for earlier in range(2, n, 2) if earlier > 7)) for n in range(2, 261, 2)]
+    assert record.updates == expected and model.num_timesteps == 260
 
 
 def test_set_training_mode_sets_every_modules_flag_as_train_does():

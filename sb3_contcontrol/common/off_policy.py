@@ -9,19 +9,15 @@ import numpy as np
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.buffers import NStepReplayBuffer, ReplayBuffer
-from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.type_aliases import (
     GymEnv,
     MaybeCallback,
     ReplayBufferSamples,
-    RolloutReturn,
     Schedule,
-    TrainFreq,
 )
 from stable_baselines3.common.utils import FloatSchedule, LinearSchedule, update_learning_rate
-from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_contcontrol.common.closed_form import NetworkForm
 from sb3_contcontrol.common.policies import ActorCriticPolicy, is_integer
@@ -514,63 +510,8 @@ class ThesisOffPolicyAlgorithm(OffPolicyAlgorithm):
             self.logger.record("rollout/exploration_std", self._exploration_sigma)
 
     # ---- thesis mode: the latest transition instead of a replay buffer -------------------
-
-    def collect_rollouts(
-        self,
-        env: VecEnv,
-        callback: BaseCallback,
-        train_freq: TrainFreq,
-        replay_buffer: ReplayBuffer,
-        action_noise: ActionNoise | None = None,
-        learning_starts: int = 0,
-        log_interval: int | None = None,
-    ) -> RolloutReturn:
-        """SB3's collection step; in thesis mode, one loop over the rest of the run that updates after each step.
-
-        SB3's ``learn()`` collects one step (``train_freq=1``), returns, then calls ``train()``: in
-        thesis mode that round trip is paid on every step. Here the loop stays inside: each step does
-        what SB3's collection does, in the same order (``on_rollout_start``, the action, ``env.step``,
-        ``update_locals`` and ``on_step``, the episode statistics, the transition, the progress,
-        ``_on_step``, the ends of episodes and their log dumps, ``on_rollout_end``), then the update
-        that ``learn()`` would make (``train()``, once ``learning_starts`` is passed). The loop returns
-        before the last step's update, which ``learn()`` then makes: callbacks, logs and the
-        numbers learnt are those of SB3's loop (tests/test_fingerprints.py).
-        """
-        if not self.online:
-            return super().collect_rollouts(
-                env, callback, train_freq, replay_buffer, action_noise, learning_starts, log_interval
-            )
-        self.policy.set_training_mode(False)
-        assert isinstance(env, VecEnv), "You must pass a VecEnv"
-        n_envs = env.num_envs
-        continue_training = True
-        while True:
-            callback.on_rollout_start()
-            num_collected_steps, num_collected_episodes = 1, 0
-            actions, buffer_actions = self._sample_action(learning_starts, action_noise, n_envs)
-            new_obs, rewards, dones, infos = env.step(actions)
-            self.num_timesteps += n_envs
-            callback.update_locals(locals())
-            if not callback.on_step():
-                return RolloutReturn(n_envs, num_collected_episodes, continue_training=False)
-            self._update_info_buffer(infos, dones)
-            self._store_transition(replay_buffer, buffer_actions, new_obs, rewards, dones, infos)
-            self._update_current_progress_remaining(self.num_timesteps, self._total_timesteps)
-            self._on_step()
-            if dones.any():
-                for idx in np.flatnonzero(dones):
-                    num_collected_episodes += 1
-                    self._episode_num += 1
-                    if action_noise is not None:
-                        action_noise.reset(**({"indices": [idx]} if n_envs > 1 else {}))
-                    if log_interval is not None and self._episode_num % log_interval == 0:
-                        self.dump_logs()
-            callback.on_rollout_end()
-            if self.num_timesteps >= self._total_timesteps:
-                # learn() makes this step's update (and stops): the same as after SB3's one-step rollout
-                return RolloutReturn(n_envs, num_collected_episodes, continue_training)
-            if self.num_timesteps > 0 and self.num_timesteps > self.learning_starts:
-                self.train(batch_size=self.batch_size, gradient_steps=self.gradient_steps)
+    # SB3's own collect_rollouts runs thesis mode: with train_freq=1 it collects one step, then learn()
+    # calls train(), which takes the transition _store_transition kept instead of a buffer's sample.
 
     def _store_transition(
         self,
