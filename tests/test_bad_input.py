@@ -105,6 +105,9 @@ def test_numpy_integers_and_tuples_are_taken_as_python_values(algorithm):
         ({"policy_kwargs": {"net_arch": {"pi": [8], "qf": [8]}}}, "net_arch"),
         ({"actor_update_probability": 0.5}, "actor_update_probability"),
         ({"actor_learning_rate": 0.01}, "actor_learning_rate"),
+        ({"td_error_clip": 0.0}, "td_error_clip"),
+        ({"td_error_clip": "1"}, "td_error_clip"),
+        ({"td_error_clip": True}, "td_error_clip"),
     ],
 )
 def test_wire_fitting_bad_input(kwargs, name):

@@ -119,6 +119,38 @@ def test_thesis_mode_update_is_td_error_times_gradient_of_the_interpolation(term
     assert abs(target - q_after) < abs(target - q_before)
 
 
+@pytest.mark.parametrize("reward", [30.0, -30.0, 0.3])
+def test_thesis_mode_td_error_clip_steps_with_the_clipped_td_error(reward):
+    """With td_error_clip = c the update is θ + α clip(δ, -c, c) ∂Q(s, a)/∂θ: a large δ moves the wires as far
+    as δ = ±c would, a small one as without the clip."""
+    model = online_model(WireFitting, learning_rate=0.05, td_error_clip=0.5)
+    before = snapshot(model.q_net)
+    with th.no_grad():
+        td_error = reward + model.gamma * float(before(tensor(S_NEXT))[1].max())
+        td_error -= float(before.q_value(tensor(S), tensor(A)))
+    feed(model, S, A, reward, S_NEXT)
+    model.train(1, 1)
+    grads = th.autograd.grad(before.q_value(tensor(S), tensor(A)), list(before.parameters()))
+    clipped = float(np.clip(td_error, -0.5, 0.5))
+    assert (abs(td_error) > 0.5) is (reward != 0.3)
+    for old, grad, new in zip(before.parameters(), grads, model.q_net.parameters(), strict=True):
+        th.testing.assert_close(new, old + 0.05 * clipped * grad)
+
+
+def test_replay_mode_td_error_clip_is_the_huber_loss_gradient():
+    """In replay mode the clip is the Huber loss: the SGD step is θ + α clip(δ, -c, c) ∂Q/∂θ (one sample)."""
+    model = replay_model(WireFitting, [(S, A, 30.0, S_NEXT, False)], tau=0.005, td_error_clip=0.5)
+    before, target_net = snapshot(model.q_net), snapshot(model.q_net_target)
+    model.train(gradient_steps=1, batch_size=1)
+    with th.no_grad():
+        td_error = 30.0 + model.gamma * float(target_net(tensor(S_NEXT))[1].max())
+        td_error -= float(before.q_value(tensor(S), tensor(A)))
+    assert td_error > 0.5
+    grads = th.autograd.grad(before.q_value(tensor(S), tensor(A)), list(before.parameters()))
+    for old, grad, new in zip(before.parameters(), grads, model.q_net.parameters(), strict=True):
+        th.testing.assert_close(new, old + 0.05 * 0.5 * grad)
+
+
 def test_separate_networks_for_actions_and_values():
     shared = online_model(WireFitting, policy_kwargs={"share_network": True, "n_wires": 4})
     separate = online_model(WireFitting, policy_kwargs={"share_network": False, "n_wires": 4})

@@ -46,6 +46,9 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         at this rate after every update (None: from the network itself, as the thesis)
     :param n_steps: the n-step return of the target; None (the default): 3 in replay mode, 1 (the thesis's
         one-step target, the only one it takes) in thesis mode. The presets give 1
+    :param td_error_clip: None (the default, as the thesis) or c > 0: each update uses clip(δ, -c, c) in place
+        of δ, so one surprising transition moves the wires at most as far as a TD error of c would (in replay
+        mode: the Huber loss with threshold c in place of the squared error, the same gradient)
     :param kwargs: the remaining keywords of ThesisOffPolicyAlgorithm (``buffer_size``, ``batch_size``,
         ``tau``, ``gamma``, ``exploration``, ``exploration_std``, ``tensorboard_log``, ``seed``, ...)
     """
@@ -68,6 +71,7 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         advantage_scaling: float = 1.0,
         online_target_tau: float | None = None,
         n_steps: int | None = None,
+        td_error_clip: float | None = None,
         _init_setup_model: bool = True,
         **kwargs: Any,
     ) -> None:
@@ -82,8 +86,13 @@ class WireFitting(ThesisOffPolicyAlgorithm):
             raise ValueError(
                 f"online_target_tau={online_target_tau!r} is out of range: expected a number in (0, 1] or None"
             )
+        if td_error_clip is not None and not (
+            isinstance(td_error_clip, (int, float)) and not isinstance(td_error_clip, bool) and td_error_clip > 0
+        ):
+            raise ValueError(f"td_error_clip={td_error_clip!r} is out of range: expected a positive number or None")
         super().__init__(policy, env, learning_rate, online=online, n_steps=n_steps, _init_setup_model=False, **kwargs)
         self.advantage_scaling = float(advantage_scaling)
+        self.td_error_clip = None if td_error_clip is None else float(td_error_clip)
         self.online_target_tau = online_target_tau
         if online and online_target_tau is not None:
             self.policy_kwargs["use_target_networks"] = True  # thesis mode, bootstrapping from a target copy
@@ -103,6 +112,12 @@ class WireFitting(ThesisOffPolicyAlgorithm):
             return q_target
         best = values.max(dim=1, keepdim=True).values
         return best + (q_target - best) / self.advantage_scaling
+
+    def _clipped(self, td_error: th.Tensor) -> th.Tensor:
+        """δ as the update uses it: clip(δ, -c, c) with ``td_error_clip`` = c, else δ itself."""
+        if self.td_error_clip is None:
+            return td_error
+        return td_error.clamp(-self.td_error_clip, self.td_error_clip)
 
     def _create_aliases(self) -> None:
         self.q_net = self.policy.q_net
@@ -150,8 +165,12 @@ class WireFitting(ThesisOffPolicyAlgorithm):
                 # r + γ (1 - done) max_i q_i(s'): the best wire is the interpolation's maximum.
                 target = self._target(data.rewards, (1 - data.dones) * discounts, wire_values, next_wire_values)
             q_values = self.q_net.interpolate(wire_actions, wire_values, data.actions)
-            # Descend ½ mean (target - Q(s, a))² with respect to every wire's action and value.
-            loss = 0.5 * F.mse_loss(q_values, target)
+            # Descend ½ mean (target - Q(s, a))² with respect to every wire's action and value (with
+            # td_error_clip: the Huber loss, whose gradient is the clipped δ).
+            if self.td_error_clip is None:
+                loss = 0.5 * F.mse_loss(q_values, target)
+            else:
+                loss = F.huber_loss(q_values, target, delta=self.td_error_clip)
             self.q_net.optimizer.zero_grad()
             loss.backward()
             self.q_net.optimizer.step()
@@ -195,7 +214,7 @@ class WireFitting(ThesisOffPolicyAlgorithm):
         td_error = self._target(rewards, bootstrap, wire_values[:n], next_values) - q_value
         # θ ← θ + α δ ∂Q(s, a)/∂θ (eq. 3.1), through the interpolation to all wires (s' rows: no gradient)
         grad_actions, grad_values = th.zeros_like(wire_actions), th.zeros_like(wire_values)
-        grad_actions[:n], grad_values[:n] = interpolation_backward(td_error)
+        grad_actions[:n], grad_values[:n] = interpolation_backward(self._clipped(td_error))
         directions = q_net.closed_form_backward(self._wire_forms, cache, grad_actions, grad_values)
         self._sgd_step(self._q_params, directions, learning_rate)
         if self.q_net_target is not None:
@@ -221,7 +240,7 @@ class WireFitting(ThesisOffPolicyAlgorithm):
             with th.no_grad():
                 next_values = self.q_net_target(obs_and_next[n:])[1]
         td_error = self._target(rewards, bootstrap, wire_values[:n].detach(), next_values) - q_value.detach()
-        directions = th.autograd.grad(q_value, self._q_params, grad_outputs=td_error)
+        directions = th.autograd.grad(q_value, self._q_params, grad_outputs=self._clipped(td_error))
         self._sgd_step(self._q_params, directions, learning_rate)
         if self.q_net_target is not None:
             polyak_update(self._q_params, self._q_target_params, self.online_target_tau)
