@@ -194,26 +194,29 @@ def append(path: Path, record: dict) -> None:
 
 
 def summarize(records: list[dict]) -> str:
-    """Markdown table: per task, method and settings, the final score and the best evaluation of each run."""
+    """Markdown table: per task, method, settings and kind of seed (tuning, 100 and up, or evaluation), the seeds,
+    the final score and the best evaluation of each run."""
     groups: dict[tuple, list[dict]] = defaultdict(list)
     for record in records:
         threads = record.get("threads", 1)
         label = " ".join(filter(None, (record["method"], record.get("mode"))))
         label += "" if threads == 1 else f" ({threads or 'default'} threads)"
-        groups[(record["task"], label, json.dumps(record["overrides"]), record["steps"])].append(record)
+        tuning = record["seed"] >= 100  # tuning seeds (100 and up) and evaluation seeds are never one row
+        groups[(record["task"], label, json.dumps(record["overrides"]), record["steps"], tuning)].append(record)
     lines = [
         "| task | method | settings | steps | seeds | final score (mean ± std) | best evaluation (mean) "
         "| solved at the end |",
         "|---" * 8 + "|",
     ]
-    for (task, method, overrides, steps), runs in sorted(groups.items()):
+    for (task, method, overrides, steps, _), runs in sorted(groups.items()):
         finished = [r for r in runs if not r.get("failed")]
         scores = np.array([r["final_score"] for r in finished])
         final = f"{scores.mean():.3f} ± {scores.std():.3f}" if finished else "-"
         curves = [max(point[1] for point in r["curve"]) for r in runs if r["curve"]]
         best = f"{np.mean(curves):.3f}" if curves else "-"
         solved = f"{sum(r['solved'] for r in runs)}/{len(runs)}" if task in CART_POLE_TASKS else ""
-        seeds = f"{len(runs)}" + (f" ({len(runs) - len(finished)} diverged)" if len(finished) < len(runs) else "")
+        seeds = f"{len(runs)} ({min(r['seed'] for r in runs)}-{max(r['seed'] for r in runs)})"
+        seeds += f", {len(runs) - len(finished)} diverged" if len(finished) < len(runs) else ""
         lines.append(
             f"| {task} | {method} | {overrides if overrides != '{}' else ''} | {steps} | {seeds} "
             f"| {final} | {best} | {solved} |"

@@ -136,6 +136,27 @@ def test_a_diverging_run_is_recorded_as_failed(monkeypatch, error):
     assert "1 diverged" in learning.summarize([record])
 
 
+def test_the_summary_keeps_tuning_and_evaluation_seeds_apart():
+    """Runs of the same settings on tuning seeds (100 and up) and on evaluation seeds are two rows, each with
+    its seeds; a row never averages over both."""
+
+    def record(seed, score):
+        identity = {"task": "ThesisCartPole-v0", "method": "WF", "mode": "thesis", "overrides": {}, "steps": 100}
+        return {
+            **identity,
+            "seed": seed,
+            "failed": None,
+            "final_score": score,
+            "curve": [(100, score)],
+            "solved": False,
+        }
+
+    table = learning.summarize([record(0, 10.0), record(1, 20.0), record(100, 500.0)])
+    rows = [line for line in table.splitlines() if line.startswith("| ThesisCartPole-v0")]
+    assert len(rows) == 2
+    assert "| 2 (0-1) | 15.000 ± 5.000 |" in rows[0] and "| 1 (100-100) | 500.000 ± 0.000 |" in rows[1]
+
+
 def test_key_json_options_parse_or_name_the_option(capsys):
     import argparse
 
