@@ -625,10 +625,13 @@ def compute_paragraph(measurements: dict[str, Any], tasks: list[str], runs: list
 
 
 def protocol_name(runs: list[dict[str, Any]]) -> str | None:
-    """The protocol the runs are of (the folder of ``benchmarks/hyperparams`` their files are in), or None."""
+    """The protocol the runs are of (the folder of ``benchmarks/hyperparams`` their files are in; ``tuned`` when
+    they are the shipped files, which that protocol's trials change), or None."""
     if not _protocol_rows(runs):
         return None
     names = {Path(run["config_file"]).parent.parent.name for run in runs if run.get("config_file")}
+    if names == {"hyperparams"}:  # sb3_contcontrol/hyperparams/thesis/ or benchmarks/hyperparams/baselines/
+        return "tuned"
     return names.pop() if len(names) == 1 else None
 
 

@@ -6,7 +6,7 @@ import shutil
 
 import pytest
 
-from benchmarks import protocols
+from benchmarks import protocols, report
 from benchmarks.configs import HELD_OUT_EPISODES, THESIS_METHODS, TUNING_EPISODES
 from benchmarks.records import load_runs, save_run
 
@@ -216,8 +216,8 @@ def test_the_tuned_protocol_end_to_end_on_a_tiny_budget(tmp_path, monkeypatch):
     evaluated model has the best trial's values, ε exploration included, and no trial was queued."""
     from benchmarks.models import make_model
 
-    files = tmp_path / "hyperparams"
-    files.mkdir()
+    files = tmp_path / "hyperparams" / "thesis"  # laid out as the shipped files
+    files.mkdir(parents=True)
     shipped = protocols.config_path("CAI", "thesis")
     (files / "cai.yml").write_text(shipped.read_text().replace("n_timesteps: 100000", "n_timesteps: 200"))
     monkeypatch.setattr(protocols, "config_path", lambda method, mode: files / "cai.yml")
@@ -242,6 +242,7 @@ def test_the_tuned_protocol_end_to_end_on_a_tiny_budget(tmp_path, monkeypatch):
     assert evaluation["seed"] == 0 and evaluation["eval_seed"] == HELD_OUT_EPISODES
     specs = protocols.evaluation_specs("tuned", TASK, ("CAI",), results)
     spec = next(spec for spec in specs if spec.run_id == evaluation["run_id"])
+    assert report.build_report(results, figures=False).startswith("# Benchmark report: the tuned protocol")
     model = make_model(spec)
     assert model.exploration == "epsilon_greedy"
     assert model.exploration_final_eps == pytest.approx(trial.params["exploration_final_eps"])
