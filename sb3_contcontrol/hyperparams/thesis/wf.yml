@@ -40,7 +40,7 @@ ThesisCartPole-v0:
   n_timesteps: 100000
   gamma: 0.9883
   exploration_std: 0.3082
-  learning_rate: 0.00231
+  learning_rate: lin_0.00231  # the trial's rate, decaying linearly to 0: diverged on no tuning seed 100-109 (experiments/wf-cartpole-divergence.md)
   reward_scale: 0.2451
   advantage_scaling: 0.3948
   online_target_tau: null
