@@ -234,11 +234,27 @@ def frozen_defaults(method: str) -> dict[str, str]:
     return json.loads(FROZEN_DEFAULTS.read_text()).get(method, {})
 
 
+# Keywords added to a constructor after the freeze whose default keeps the earlier behaviour, number for
+# number: such a default shapes no run, so it leaves the fingerprints as they were. Each entry names its
+# evidence; a different default of the same keyword still counts as changed.
+INERT_NEW_DEFAULTS: dict[str, dict[str, str]] = {
+    # None: no clip (tests/test_fingerprints.py passed unchanged; two as-ran grid runs made again gave the same
+    # final scores, bit for bit)
+    "WF": {"algorithm.td_error_clip": "None"},
+}
+
+
 @functools.cache
 def changed_defaults(method: str) -> dict[str, str]:
-    """The constructor defaults of ``method`` that differ from the frozen ones (``FROZEN_DEFAULTS``)."""
+    """The constructor defaults of ``method`` that differ from the frozen ones (``FROZEN_DEFAULTS``), but for a
+    keyword added since with the default ``INERT_NEW_DEFAULTS`` lists."""
     frozen = frozen_defaults(method)
-    return {name: value for name, value in constructor_defaults(method).items() if frozen.get(name) != value}
+    inert = INERT_NEW_DEFAULTS.get(method, {})
+    return {
+        name: value
+        for name, value in constructor_defaults(method).items()
+        if frozen.get(name) != value and not (name not in frozen and inert.get(name) == value)
+    }
 
 
 def reaching_defaults(method: str, overrides: dict[str, Any]) -> dict[str, str]:

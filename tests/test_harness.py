@@ -264,6 +264,32 @@ def test_a_changed_default_that_does_not_reach_the_run_leaves_it_finished(tmp_pa
         configs.changed_defaults.cache_clear()
 
 
+def test_a_keyword_added_with_its_listed_inert_default_leaves_the_saved_runs_finished(tmp_path, monkeypatch):
+    """A keyword that was not there when the defaults were frozen (here exploration_center, which the run leaves
+    to its default, taken out of the frozen set) reaches the run, unless INERT_NEW_DEFAULTS lists it with its present default; listed with another
+    default, it reaches the run again."""
+    spec = _saved_run_with_frozen_defaults(tmp_path, monkeypatch)
+    frozen = json.loads(configs.FROZEN_DEFAULTS.read_text())
+    name = "algorithm.exploration_center"
+    assert "exploration_center" not in spec.overrides()
+    present = frozen["CAI"].pop(name)
+    configs.FROZEN_DEFAULTS.write_text(json.dumps(frozen))
+    try:
+        for inert, stale in (({}, True), ({"CAI": {name: present}}, False), ({"CAI": {name: "0.5"}}, True)):
+            monkeypatch.setattr(configs, "INERT_NEW_DEFAULTS", inert)
+            configs.changed_defaults.cache_clear()
+            assert (name in configs.changed_defaults("CAI")) is stale
+            assert harness.finished(records.by_id(tmp_path), spec) is not stale
+    finally:
+        configs.changed_defaults.cache_clear()
+
+
+def test_the_shipped_files_runs_keep_their_fingerprints_after_td_error_clip():
+    """WireFitting's td_error_clip came after the freeze with the default None (no clip): no run is stale for it."""
+    assert "algorithm.td_error_clip" not in configs.frozen_defaults("WF")
+    assert "algorithm.td_error_clip" not in configs.changed_defaults("WF")
+
+
 def test_env_wrapper_with_keywords_wraps_the_training_env():
     from dataclasses import replace
 
