@@ -265,9 +265,9 @@ def test_a_changed_default_that_does_not_reach_the_run_leaves_it_finished(tmp_pa
 
 
 def test_a_keyword_added_with_its_listed_inert_default_leaves_the_saved_runs_finished(tmp_path, monkeypatch):
-    """A keyword that was not there when the defaults were frozen (here exploration_center, which the run leaves
-    to its default, taken out of the frozen set) reaches the run, unless INERT_NEW_DEFAULTS lists it with its present default; listed with another
-    default, it reaches the run again."""
+    """A keyword that was not there when the defaults were frozen (here exploration_center, which the run
+    leaves to its default, taken out of the frozen set) reaches the run, unless INERT_NEW_DEFAULTS lists it
+    with its present default; listed with another default, it reaches the run again."""
     spec = _saved_run_with_frozen_defaults(tmp_path, monkeypatch)
     frozen = json.loads(configs.FROZEN_DEFAULTS.read_text())
     name = "algorithm.exploration_center"
