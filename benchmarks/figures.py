@@ -8,6 +8,7 @@
   (``benchmarks.compute``) where it was measured, else the runs' own.
 - ``aggregate``: IQM, median and mean of the normalised final scores with their intervals.
 - ``profiles``: performance profiles, the fraction of runs above each normalised score.
+- ``aggregate_protocols``: the IQM of each row under each protocol, a panel per protocol.
 
 A method has the same colour in every figure (``COLORS``); the exploration and the mode are the
 line style (``LINESTYLES``).
@@ -171,6 +172,38 @@ def profiles(matrices: dict[str, np.ndarray], out: Path) -> None:
     ax.set_xlabel("normalised score τ (random 0, reference controller 1)")
     ax.set_ylabel("fraction of runs with score > τ")
     ax.legend(fontsize=5.5, ncol=2, loc="best")
+    fig.tight_layout()
+    save_figure(fig, out)
+    plt.close(fig)
+
+
+def aggregate_protocols(estimates: dict[str, dict[str, dict[str, tuple[float, float, float]]]], out: Path) -> None:
+    """The aggregate IQM with its interval, a panel per protocol (``{protocol: {label: estimates}}``), the
+    rows in the same order in every panel: the last protocol's ranking, best on top."""
+    plt = _pyplot()
+    names = list(estimates)
+    labels: list[str] = []
+    for name in reversed(names):
+        for label in sorted(estimates[name], key=lambda label: -estimates[name][label]["iqm"][0]):
+            if label not in labels:
+                labels.append(label)
+    labels.reverse()  # barh draws the first row at the bottom
+    fig, axes = plt.subplots(
+        1, len(names), figsize=(4.5 * len(names) + 2, 0.28 * len(labels) + 1.4), dpi=110, sharey=True, squeeze=False
+    )
+    for axis, name in zip(axes[0], names, strict=True):
+        for row, label in enumerate(labels):
+            if label not in estimates[name]:
+                continue
+            point, low, high = estimates[name][label]["iqm"]
+            axis.barh(row, high - low, left=low, height=0.6, color=color(label), alpha=0.75)
+            axis.plot([point, point], [row - 0.3, row + 0.3], color="black", linewidth=1.2)
+        axis.set_title(f"{name}: IQM", fontsize=9)
+        for edge in (0, 1):
+            axis.axvline(edge, color="gray", linewidth=0.6, linestyle=":")
+        axis.set_xlabel("normalised score (random 0, best controller 1)", fontsize=7)
+        axis.tick_params(labelsize=7)
+    axes[0, 0].set_yticks(range(len(labels)), labels, fontsize=7)
     fig.tight_layout()
     save_figure(fig, out)
     plt.close(fig)
