@@ -594,3 +594,23 @@ def test_a_delayed_actor_stays_still_until_its_share_of_the_run_is_done():
     for bad in ("1", "-0.1", "half"):
         with pytest.raises(argparse.ArgumentTypeError, match=r"\[0, 1\)"):
             actor_delay(bad)
+
+
+def test_the_standard_tasks_cost_prices_every_run_of_the_plan():
+    from experiments import standard_cost
+
+    acting = {"evaluate": 0.001, "learning_starts": 0}
+    methods = {name: {"train": 0.01, **acting} for name in ("TD3", "SAC", "TQC")}
+    methods["TD3"]["learning_starts"] = 10_000  # the first half of the budget acts with no update
+    methods |= {"CAI thesis": {"train": 0.001, **acting}, "CAI replay": {"train": 0.002, **acting}}
+    data = {"date": "d", "steps": 1, "probe": [0.1], "tasks": {"Pendulum-v1": {"budget": 20_000, "methods": methods}}}
+    lines = standard_cost.table(data, cap=1_000_000)
+    # Each run also acts 10 x 20 + 100 episodes of Pendulum's 200 steps: 60,000 steps at 1 ms, 60 s.
+    td3 = 10_000 * 0.01 + (10_000 + 60_000) * 0.001
+    sac = 20_000 * 0.01 + 60
+    variant = 20_000 * 0.002 + 60  # the dearer thesis column
+    hours = ((td3 + 2 * sac) * 10 + 7 * (8 + 10) * variant) / 3600
+    row = next(line for line in lines if line.startswith("| Pendulum-v1 |"))
+    assert row.endswith(f"| {hours:.0f} |") and "| 20,000 |" in row and "| 10.00 ms |" in row
+    capped = standard_cost.table(data, cap=5_000)
+    assert "| 5,000 (zoo: 20,000) |" in capped[4]
