@@ -59,7 +59,7 @@ from benchmarks.configs import (
     zoo_algo,
 )
 from benchmarks.records import load_runs, runs_file
-from sb3_contcontrol.zoo.config import load_yaml, shown
+from sb3_contcontrol.zoo.config import load_yaml, policy_kwargs_text, shown
 
 HYPERPARAMS = Path(__file__).parent / "hyperparams"
 RESULTS = Path(__file__).parent / "results"
@@ -84,6 +84,9 @@ GRID_SIZE = 8
 
 # The equal-budget protocol: every row's study has these many trials, none pruned, none queued.
 TUNED_TRIALS, TUNED_STARTUP_TRIALS = 8, 5
+# What the tuned rows keep fixed beyond the shipped file: ADHDP's actor output stays the thesis's linear one,
+# the version whose divergence the delayed updates are meant to cure (the claim needs it to be able to diverge).
+TUNED_POLICY_KWARGS = {"ADHDP": {"actor_output": "linear"}, "ADHDP-delayed": {"actor_output": "linear"}}
 STUDIES = Path(__file__).parent / "studies" / "tuned"
 
 
@@ -208,9 +211,10 @@ def study_command(row: tuple[str, str | None, str | None], task: str, logs: Path
         "--sampler", "tpe", "--pruner", "none", "--storage", str(study_journal(row, task)),
         "--study-name", study_name(row, task), "--no-optim-plots", "-f", str(logs), "--verbose", "0",
     ]  # fmt: skip
-    if exploration is not None:
-        command += ["-params", f"exploration:{exploration!r}"]
-    return command
+    params = [f"exploration:{exploration!r}"] if exploration is not None else []
+    if method in TUNED_POLICY_KWARGS:  # the sampler keeps the keys it does not search
+        params.append(f"policy_kwargs:{policy_kwargs_text(TUNED_POLICY_KWARGS[method])!r}")
+    return command + (["-params", *params] if params else [])
 
 
 def _load_study(row: tuple[str, str | None, str | None], task: str) -> Any:
@@ -238,14 +242,16 @@ def counted_trials(study: Any) -> list[Any]:
     return [trial for trial in study.trials if trial.state in (TrialState.COMPLETE, TrialState.PRUNED)]
 
 
-def best_values(algo: str, study: Any) -> tuple[Any, dict[str, Any]] | None:
+def best_values(
+    algo: str, study: Any, policy_kwargs: dict[str, Any] | None = None
+) -> tuple[Any, dict[str, Any]] | None:
     """The study's best finished trial (ties: the first) and its values as a file's entry writes them (the
-    algorithm's converter, ``policy_kwargs`` as text); None when no trial finished."""
+    algorithm's converter, ``policy_kwargs`` as text, with the keys of ``policy_kwargs`` the trial did not
+    sample); None when no trial finished."""
     from optuna.trial import TrialState
     from rl_zoo3.hyperparams_opt import HYPERPARAMS_CONVERTER
 
     from sb3_contcontrol.zoo import register
-    from sb3_contcontrol.zoo.config import policy_kwargs_text
 
     finished = [trial for trial in study.trials if trial.state == TrialState.COMPLETE]
     if not finished:
@@ -258,7 +264,7 @@ def best_values(algo: str, study: Any) -> tuple[Any, dict[str, Any]] | None:
         values.pop("noise_type")
         values.pop("noise_std", None)
     if isinstance(values.get("policy_kwargs"), dict):
-        values["policy_kwargs"] = policy_kwargs_text(values["policy_kwargs"])
+        values["policy_kwargs"] = policy_kwargs_text({**(policy_kwargs or {}), **values["policy_kwargs"]})
     return best, values
 
 
@@ -302,7 +308,7 @@ def choose_tuned(task: str, methods: tuple[str, ...], results: Path) -> dict[str
         study = _load_study(row, task)
         if study is None or len(counted_trials(study)) < TUNED_TRIALS:
             continue
-        found = best_values(zoo_algo(row[0]), study)
+        found = best_values(zoo_algo(row[0]), study, TUNED_POLICY_KWARGS.get(row[0]))
         if found is None:
             print(f"{study_name(row, task)}: no trial finished (every one diverged): not evaluated", flush=True)
             continue

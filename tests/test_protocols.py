@@ -5,6 +5,7 @@ import json
 import shutil
 
 import pytest
+from torch import nn
 
 from benchmarks import protocols, report
 from benchmarks.configs import HELD_OUT_EPISODES, THESIS_METHODS, TUNING_EPISODES
@@ -209,6 +210,33 @@ def test_the_best_trial_becomes_an_entry_that_keeps_the_trials_noise():
     study.add_trial(optuna.trial.create_trial(params={**params, "noise_type": None}, distributions=distributions,
                                               value=3.0))  # fmt: skip
     assert not {"noise_type", "noise_std"} & set(protocols.best_values("td3", study)[1])
+
+
+def test_the_tuned_adhdp_rows_keep_the_theses_linear_actor_output():
+    """The delayed-updates claim needs the ADHDP that can diverge: its rows' studies search everything but the
+    actor's output, which stays linear in every trial and in the evaluated entry."""
+    import optuna
+
+    from benchmarks.models import make_model
+    from sb3_contcontrol.zoo.hyperparams_opt import sampler
+
+    row = ("ADHDP-delayed", "gaussian", "thesis")
+    command = protocols.study_command(row, TASK, protocols.Path("logs"))
+    assert command[command.index("-params") + 1 :] == [
+        "exploration:'gaussian'",
+        "policy_kwargs:\"dict(actor_output='linear')\"",
+    ]
+    cai = protocols.study_command(("CAI", "gaussian", "thesis"), TASK, protocols.Path("logs"))
+    assert cai[cai.index("-params") + 1 :] == ["exploration:'gaussian'"]
+
+    study = optuna.create_study(direction="maximize", sampler=optuna.samplers.RandomSampler(seed=0))
+    trial = study.ask()
+    sampler("adhdp-delayed")(trial, 1, 1, {})
+    study.tell(trial, 1.0)
+    _, values = protocols.best_values("adhdp-delayed", study, protocols.TUNED_POLICY_KWARGS["ADHDP-delayed"])
+    assert "actor_output='linear'" in values["policy_kwargs"]
+    model = make_model(protocols._spec("tuned", row, TASK, 0, values, eval_episodes=1))
+    assert model.policy_kwargs["actor_output"] == "linear" and not isinstance(model.policy.actor.mu[-1], nn.Tanh)
 
 
 def test_the_tuned_protocol_end_to_end_on_a_tiny_budget(tmp_path, monkeypatch):

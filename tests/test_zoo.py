@@ -439,3 +439,31 @@ def test_a_trial_that_diverges_is_pruned_and_the_study_goes_on(in_tmp, monkeypat
         storage=optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(storage))),
     )
     assert [trial.state.name for trial in study.trials] == ["PRUNED", "COMPLETE"]
+
+
+def test_a_study_keeps_the_files_policy_kwargs_that_its_space_does_not_search(in_tmp):
+    """ADHDP's space searches the hidden layers and units, not the actor's output: a file's linear output
+    stays in every trial and in a model trained from a trial, while the sampled layers replace the file's."""
+    fixed = {"actor_output": "linear", "net_arch": [8]}
+    trial = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=1)).ask()
+    sampled = sampler("adhdp", True, "gaussian", fixed)(trial, 1, 1, {})
+    assert sampled["policy_kwargs"]["actor_output"] == "linear" and sampled["policy_kwargs"]["net_arch"] != [8]
+    assert convert_params(trial.params, fixed) == sampled
+    assert "actor_output" not in convert_params(trial.params)["policy_kwargs"]  # rl-zoo3's way: replaced whole
+
+    as_ran = Path(harness.__file__).parent / "hyperparams" / "as-ran" / "thesis" / "adhdp.yml"
+    storage = in_tmp / "study.log"
+    common = ["--algo", "adhdp", "--env", "ThesisTracking-v0", "--conf-file", as_ran, "--seed", 100]
+    common += ["--storage", storage, "--study-name", "linear"]
+    zoo("train", *common, "-optimize", "--n-trials", 1, "-n", 100, "--n-evaluations", 1, "--eval-episodes", 1,
+        "--no-optim-plots")  # fmt: skip
+    from rl_zoo3 import hyperparams_opt
+
+    assert hyperparams_opt.HYPERPARAMS_SAMPLER["adhdp"].keywords["policy_kwargs"]["actor_output"] == "linear"
+    register()  # as a new process starts: the converter that --trial-id uses knows no file
+    zoo("train", *common, "-n", 100, "--eval-freq", -1, "--trial-id", "0")
+    saved = next((in_tmp / "logs" / "adhdp").glob("ThesisTracking-v0_*/ThesisTracking-v0.zip"))
+    model = ADHDP.load(saved)
+    assert model.policy_kwargs["actor_output"] == "linear"
+    assert not isinstance(model.policy.actor.mu[-1], th.nn.Tanh)
+    register()  # the default samplers back, for the tests after this one

@@ -16,6 +16,7 @@ own ``ExperimentManager``; the benchmark harness uses it too.
 import argparse
 import contextlib
 import io
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -61,13 +62,16 @@ __all__ = [
 ]
 
 
-def register(online: bool = True, exploration: str | None = "gaussian") -> None:
+def register(
+    online: bool = True, exploration: str | None = "gaussian", policy_kwargs: dict[str, Any] | None = None
+) -> None:
     """Add the seven algorithm names to rl-zoo3's tables; the samplers search ``online``'s ranges
-    (thesis mode, or replay mode when False) and ``exploration``'s parameters."""
+    (thesis mode, or replay mode when False) and ``exploration``'s parameters, and keep the keys of
+    ``policy_kwargs`` (the file's) that they do not search, as do the converters."""
     for algo, algorithm in ALGORITHMS.items():
         ALGOS[algo] = algorithm
-        zoo_hyperparams_opt.HYPERPARAMS_SAMPLER[algo] = sampler(algo, online, exploration)
-        zoo_hyperparams_opt.HYPERPARAMS_CONVERTER[algo] = convert_params
+        zoo_hyperparams_opt.HYPERPARAMS_SAMPLER[algo] = sampler(algo, online, exploration, policy_kwargs)
+        zoo_hyperparams_opt.HYPERPARAMS_CONVERTER[algo] = partial(convert_params, policy_kwargs=policy_kwargs)
 
 
 def _algorithm(algo: str) -> type:

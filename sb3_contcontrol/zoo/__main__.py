@@ -23,7 +23,7 @@ import sys
 from rl_zoo3.utils import ALGOS, StoreDict
 
 from sb3_contcontrol.zoo import ALGORITHMS, THESIS_ALGOS, ConfigError, build_model, register
-from sb3_contcontrol.zoo.config import MODES, config_file, load_entry, policy_kwargs_text
+from sb3_contcontrol.zoo.config import MODES, config_file, load_entry, parse_policy_kwargs, policy_kwargs_text
 
 SCRIPTS = ("train", "enjoy", "record_video")
 USAGE = f"usage: python -m sb3_contcontrol.zoo {{{','.join(SCRIPTS)}}} [rl-zoo3's options]"
@@ -89,8 +89,11 @@ def _without(argv: list[str], flags: tuple[str, ...], values: str = "one") -> li
     return kept
 
 
-def trial_hyperparams(storage: str, study_name: str, trial_id: str, algo: str) -> dict:
-    """A finished trial's values (its number, or ``best``) as the algorithm's keywords."""
+def trial_hyperparams(
+    storage: str, study_name: str, trial_id: str, algo: str, policy_kwargs: dict | None = None
+) -> dict:
+    """A finished trial's values (its number, or ``best``) as the algorithm's keywords; ``policy_kwargs``: the
+    file's, whose keys the trial did not sample it keeps."""
     import optuna
     from rl_zoo3.hyperparams_opt import HYPERPARAMS_CONVERTER
 
@@ -102,6 +105,8 @@ def trial_hyperparams(storage: str, study_name: str, trial_id: str, algo: str) -
     except (KeyError, ValueError, IndexError) as error:
         raise ConfigError(f"--trial-id {trial_id!r} of study {study_name!r}: {error}") from error
     hyperparams = HYPERPARAMS_CONVERTER[algo](trial.params)
+    if isinstance(hyperparams.get("policy_kwargs"), dict):
+        hyperparams["policy_kwargs"] = {**(policy_kwargs or {}), **hyperparams["policy_kwargs"]}
     if isinstance(hyperparams.get("policy_kwargs"), dict):  # as text, which the zoo's -params evaluates
         hyperparams["policy_kwargs"] = policy_kwargs_text(hyperparams["policy_kwargs"])
     return hyperparams
@@ -125,16 +130,24 @@ def train(argv: list[str]) -> None:
                 zoo_argv += ["--conf-file", front.conf_file]
             import sb3_contcontrol  # noqa: F401  (registers the envs before the zoo looks them up)
 
+            where = f"{front.conf_file}: {front.env}"
             try:
                 if front.trial_id is not None:
                     if front.storage is None or front.study_name is None:
                         _fail("--trial-id needs --storage and --study-name")
-                    from_trial = trial_hyperparams(front.storage, front.study_name, front.trial_id, front.algo)
+                    in_file = load_entry(front.conf_file, front.env).get("policy_kwargs", {})
+                    from_trial = trial_hyperparams(
+                        front.storage, front.study_name, front.trial_id, front.algo, parse_policy_kwargs(in_file, where)
+                    )
                     front.hyperparams = {**from_trial, **(front.hyperparams or {})}
                     zoo_argv = _without(zoo_argv, ("-params", "--hyperparams"), values="pairs")
                     zoo_argv += ["-params", *(f"{k}:{v!r}" for k, v in front.hyperparams.items())]
                 entry = {**load_entry(front.conf_file, front.env), **(front.hyperparams or {})}
-                register(online=bool(entry.get("online", False)), exploration=entry.get("exploration", "gaussian"))
+                register(
+                    online=bool(entry.get("online", False)),
+                    exploration=entry.get("exploration", "gaussian"),
+                    policy_kwargs=parse_policy_kwargs(entry.get("policy_kwargs", {}), where),
+                )
                 if entry.get("env_kwargs") and front.env_kwargs is None and front.eval_env_kwargs is None:
                     # The zoo evaluates on the file's env_kwargs only when they come from the command
                     # line; pass them on, so that evaluations (and Optuna) see the training task

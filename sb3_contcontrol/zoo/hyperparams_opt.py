@@ -33,7 +33,10 @@ Interpolating Actors
     ``interpolation_points`` in 2 .. 7, ``weight_function`` exp or square,
     ``actor_rule`` normalized (eq. 3.7) or gradient (eq. 3.6)
 
-The sampled ``policy_kwargs`` replace the file's, as everywhere in rl-zoo3.
+The sampled ``policy_kwargs`` keys replace the file's; a key the space does not search (ADHDP's
+``actor_output``, say) stays the file's in every trial, when the sampler is given the file's
+``policy_kwargs`` (``python -m sb3_contcontrol.zoo train`` gives them). rl-zoo3's own samplers
+replace the file's ``policy_kwargs`` whole.
 """
 
 from collections.abc import Callable
@@ -58,8 +61,12 @@ THESIS_CRITIC_NET_ARCHS = (*THESIS_NET_ARCHS, "128x128")  # CAI's state-value cr
 CRITIC_APART = ("cai", "cai-var")  # the algorithms whose critic the space sizes apart from the actor
 
 
-def convert_params(params: dict[str, Any]) -> dict[str, Any]:
-    """A trial's raw values (``trial.params``) as constructor keywords."""
+def convert_params(params: dict[str, Any], policy_kwargs: dict[str, Any] | None = None) -> dict[str, Any]:
+    """A trial's raw values (``trial.params``) as constructor keywords.
+
+    :param policy_kwargs: the file's ``policy_kwargs``: the keys the trial did not sample stay these
+    """
+    fixed = dict(policy_kwargs or {})
     params = dict(params)
     hyperparams: dict[str, Any] = {}
     linear = params.pop("lr_schedule", "constant") == "linear"
@@ -83,7 +90,7 @@ def convert_params(params: dict[str, Any]) -> dict[str, Any]:
         from torch import nn
 
         policy_kwargs["activation_fn"] = getattr(nn, ACTIVATIONS[params.pop("activation_fn")])
-    hyperparams["policy_kwargs"] = policy_kwargs
+    hyperparams["policy_kwargs"] = {**fixed, **policy_kwargs}
     if params.pop("exploration_schedule", "constant") == "linear":  # a trial from before the key: constant
         hyperparams["exploration_std"] = f"lin_{params.pop('exploration_std')}"
     hyperparams.update(params)  # exploration_std or the ε schedule, reward_scale, tau, variance_rate, actor_rule, ...
@@ -98,8 +105,10 @@ def sample_params(
     algo: str = "cai",
     online: bool = True,
     exploration: str | None = "gaussian",
+    policy_kwargs: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """rl-zoo3's sampler signature; ``algo``, ``online`` and ``exploration`` are bound by :func:`samplers`."""
+    """rl-zoo3's sampler signature; ``algo``, ``online``, ``exploration`` and the file's ``policy_kwargs`` are
+    bound by :func:`sampler`."""
     if online:
         trial.suggest_float("learning_rate", 1e-3, 0.1, log=True)
     else:
@@ -137,12 +146,15 @@ def sample_params(
         trial.suggest_int("interpolation_points", 2, 7)
         trial.suggest_categorical("weight_function", ["exp", "square"])
         trial.suggest_categorical("actor_rule", ["normalized", "gradient"])
-    return convert_params(trial.params)
+    return convert_params(trial.params, policy_kwargs)
 
 
-def sampler(algo: str, online: bool = True, exploration: str | None = "gaussian") -> Callable[..., dict[str, Any]]:
-    """The sampler of one algorithm name, for one mode and exploration (rl-zoo3 passes neither)."""
-    return partial(sample_params, algo=algo, online=online, exploration=exploration)
+def sampler(
+    algo: str, online: bool = True, exploration: str | None = "gaussian", policy_kwargs: dict[str, Any] | None = None
+) -> Callable[..., dict[str, Any]]:
+    """The sampler of one algorithm name, for one mode and exploration (rl-zoo3 passes neither), keeping the
+    keys of the file's ``policy_kwargs`` that the space does not search."""
+    return partial(sample_params, algo=algo, online=online, exploration=exploration, policy_kwargs=policy_kwargs)
 
 
 def _defaults(cls: type) -> dict[str, Any]:
