@@ -15,7 +15,9 @@ per task and the learning curves; this page puts the two together:
 - **Targets against TD3**: on each task, the best thesis-mode row beside TD3 of the same protocol, at
   equal steps (the final scores) and at equal CPU-seconds (:func:`scores_at_cpu`).
 
-The figure puts the protocols' aggregate IQMs side by side (``benchmarks.figures.aggregate_protocols``).
+The figures put the protocols' aggregate IQMs and their performance profiles side by side
+(``benchmarks.figures.aggregate_protocols``, ``profiles_protocols``); each protocol's learning curves against
+steps and CPU-seconds are in its own report.
 """
 
 import argparse
@@ -289,7 +291,14 @@ def build(views: dict[str, dict[str, Any] | None], figures: Path | None = None) 
     present = {name: view["estimates"] for name, view in views.items() if view is not None}
     if figures is not None and present:
         draw.aggregate_protocols(present, figures / "figures" / "protocols.png")
-        lines += ["![Aggregate IQM under each protocol](figures/protocols.png)", ""]
+        matrices = {name: view["matrices"] for name, view in views.items() if view is not None}
+        draw.profiles_protocols(matrices, figures / "figures" / "profiles.png")
+        lines += [
+            "![Aggregate IQM under each protocol](figures/protocols.png)",
+            "",
+            "![Performance profiles under each protocol](figures/profiles.png)",
+            "",
+        ]
     lines += claims_section(views) + targets_section(views)
     return "\n".join(lines)
 

@@ -8,7 +8,7 @@
   (``benchmarks.compute``) where it was measured, else the runs' own.
 - ``aggregate``: IQM, median and mean of the normalised final scores with their intervals.
 - ``profiles``: performance profiles, the fraction of runs above each normalised score.
-- ``aggregate_protocols``: the IQM of each row under each protocol, a panel per protocol.
+- ``aggregate_protocols`` and ``profiles_protocols``: the IQMs and the profiles, a panel per protocol.
 
 A method has the same colour in every figure (``COLORS``); the exploration and the mode are the
 line style (``LINESTYLES``).
@@ -159,19 +159,41 @@ def aggregate(estimates: dict[str, dict[str, tuple[float, float, float]]], out: 
     plt.close(fig)
 
 
-def profiles(matrices: dict[str, np.ndarray], out: Path) -> None:
-    """Performance profiles with their intervals."""
-    plt = _pyplot()
-    top = max(1.2, max(float(m.max()) for m in matrices.values()))
-    taus = np.linspace(min(0.0, min(float(m.min()) for m in matrices.values())), top, 61)
+def _taus(matrices: list[dict[str, np.ndarray]]) -> np.ndarray:
+    values = [m for group in matrices for m in group.values()]
+    top = max(1.2, max(float(m.max()) for m in values))
+    return np.linspace(min(0.0, min(float(m.min()) for m in values)), top, 61)
+
+
+def _profile_panel(ax: Any, matrices: dict[str, np.ndarray], taus: np.ndarray) -> None:
     points, intervals = statistics.performance_profiles(matrices, taus)
-    fig, ax = plt.subplots(figsize=(7.5, 4.5), dpi=110)
     for label in sorted(matrices):
         ax.plot(taus, points[label], color=color(label), linestyle=linestyle(label), label=label, linewidth=1.3)
         ax.fill_between(taus, intervals[label][0], intervals[label][1], color=color(label), alpha=0.1, linewidth=0)
     ax.set_xlabel("normalised score τ (random 0, reference controller 1)")
-    ax.set_ylabel("fraction of runs with score > τ")
     ax.legend(fontsize=5.5, ncol=2, loc="best")
+
+
+def profiles(matrices: dict[str, np.ndarray], out: Path) -> None:
+    """Performance profiles with their intervals."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7.5, 4.5), dpi=110)
+    _profile_panel(ax, matrices, _taus([matrices]))
+    ax.set_ylabel("fraction of runs with score > τ")
+    fig.tight_layout()
+    save_figure(fig, out)
+    plt.close(fig)
+
+
+def profiles_protocols(matrices: dict[str, dict[str, np.ndarray]], out: Path) -> None:
+    """Performance profiles, a panel per protocol (``{protocol: {label: runs x tasks}}``), on one τ axis."""
+    plt = _pyplot()
+    taus = _taus(list(matrices.values()))
+    fig, axes = plt.subplots(1, len(matrices), figsize=(6.5 * len(matrices), 4.5), dpi=110, sharey=True, squeeze=False)
+    for ax, (name, group) in zip(axes[0], matrices.items(), strict=True):
+        _profile_panel(ax, group, taus)
+        ax.set_title(name, fontsize=9)
+    axes[0, 0].set_ylabel("fraction of runs with score > τ")
     fig.tight_layout()
     save_figure(fig, out)
     plt.close(fig)

@@ -80,7 +80,8 @@ def test_both_protocols_side_by_side_with_their_claims_and_the_targets_against_t
     # Equal CPU-seconds: CAI's whole run is 1 CPU-second; TD3's last evaluation within it is at step 5 (50).
     assert "| 1 (CAI gaussian thesis's budget) | 0.855 [" in tuned and "| 0.050 [" in tuned and "| yes (+0.80" in tuned
     assert targets["| as-ran"].split(" | ")[5] == "0.88 (−12%)" and "| no |" in targets["| as-ran"]
-    assert (tmp_path / "figures" / "protocols.png").stat().st_size > 1000
+    for figure in ("protocols.png", "profiles.png"):
+        assert (tmp_path / "figures" / figure).stat().st_size > 1000
 
 
 def test_a_protocol_not_yet_evaluated_is_named_and_its_column_left_empty(tmp_path):
