@@ -2,7 +2,7 @@
 then install the wheel (not the tree) into a fresh virtual environment once per extra and run what that
 extra promises, from a folder outside the clone.
 
-    python .ci/install_check.py            # all four: none, zoo, bench, ray
+    python .ci/install_check.py            # all five: none, zoo, bench, ray, standard
     python .ci/install_check.py zoo        # one
 
 - none: the README's quick start (its first example), learn() cut to 300 steps;
@@ -10,7 +10,8 @@ extra promises, from a folder outside the clone.
   two-trial ``-optimize``;
 - bench: ``make demo``'s harness on a tiny grid, with its report (the benchmarks/ folder copied beside it:
   it is part of the clone, not of the wheel);
-- ray: the harness's Ray backend on two runs.
+- ray: the harness's Ray backend on two runs;
+- standard: the standard suite's harness on a Box2D task and a MuJoCo one, CAI beside rl-zoo3's SAC.
 
 torch is installed first as the Makefile does (``constraints.txt``), so pip finds the CPU build on disk.
 """
@@ -26,7 +27,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-EXTRAS = ("none", "zoo", "bench", "ray")
+EXTRAS = ("none", "zoo", "bench", "ray", "standard")
 STEPS = 300
 # learn() cut short, as tests/test_docs.py does, so an example runs in seconds.
 SHORT_LEARN = f"""
@@ -108,6 +109,10 @@ def check(extra: str, python: Path, env: dict, work: Path, log: list[str]) -> No
             run([*harness, "--methods", "CAI", "TD3", "--seeds", 1, "--results", "quick"], cwd=work, env=env, log=log)
             if not (work / "quick" / "report.md").exists():
                 raise SystemExit("install check failed: the harness wrote no report.md")
+        elif extra == "standard":  # a Box2D task and a MuJoCo one, beside rl-zoo3's SAC
+            standard = [python, "-m", "benchmarks.harness", "--suite", "standard", "--steps", STEPS, "--seeds", 1]
+            standard += ["--tasks", "LunarLanderContinuous-v3", "Hopper-v5", "--methods", "CAI", "SAC"]
+            run([*standard, "--results", "standard"], cwd=work, env=env, log=log)
         else:
             ray = ["--methods", "CAI", "--seeds", 2, "--backend", "ray", "--no-report", "--results", "ray"]
             run([*harness, *ray], cwd=work, env=env, log=log)

@@ -28,7 +28,8 @@ THESIS_METHODS: dict[str, str] = {
     "CAI": "cai",
     "CAI-var": "cai-var",
 }
-BASELINES: dict[str, str] = {"DDPG": "ddpg", "TD3": "td3", "TQC": "tqc"}
+BASELINES: dict[str, str] = {"DDPG": "ddpg", "TD3": "td3", "TQC": "tqc", "SAC": "sac"}
+THESIS_BASELINES = ("DDPG", "TD3", "TQC")  # the thesis suites' (SAC is the standard suite's)
 EXPLORATIONS = ("gaussian", "epsilon_greedy")
 MODES = ("thesis", "replay")
 
@@ -49,8 +50,32 @@ TASKS: dict[str, Task] = {
     "ThesisCartPole-v0": Task("ThesisCartPole-v0", "steps balanced (of 1000)", 500.0, solved_at=1000.0),
     "Pendulum-v1": Task("Pendulum-v1", "return", -400.0),
     "MountainCarContinuous-v0": Task("MountainCarContinuous-v0", "return", 50.0),
+    "LunarLanderContinuous-v3": Task("LunarLanderContinuous-v3", "return", 200.0),
+    "InvertedPendulum-v5": Task("InvertedPendulum-v5", "return", 900.0),
+    "InvertedDoublePendulum-v5": Task("InvertedDoublePendulum-v5", "return", 9000.0),
+    "Hopper-v5": Task("Hopper-v5", "return", 1000.0),
+    "HalfCheetah-v5": Task("HalfCheetah-v5", "return", 1500.0),
 }
 THESIS_TASKS = ("ThesisTracking-v0", "ThesisTrackingObstacle-v0", "ThesisCartPole-v0")
+# Gymnasium's continuous-control tasks; LunarLander needs Box2D and the last four MuJoCo (the ``standard`` extra).
+STANDARD_TASKS = (
+    "Pendulum-v1",
+    "MountainCarContinuous-v0",
+    "LunarLanderContinuous-v3",
+    "InvertedPendulum-v5",
+    "InvertedDoublePendulum-v5",
+    "Hopper-v5",
+    "HalfCheetah-v5",
+)
+# rl-zoo3's published TD3, SAC and TQC entries (benchmarks/hyperparams/rl-zoo3/), and the zoo's entry each of
+# its tasks copies where the zoo has none of that name.
+ZOO_BASELINES = Path(__file__).parent / "hyperparams" / "rl-zoo3"
+ZOO_SOURCES = {
+    "InvertedPendulum-v5": "default",
+    "InvertedDoublePendulum-v5": "default",
+    "Hopper-v5": "Hopper-v4",
+    "HalfCheetah-v5": "HalfCheetah-v4",
+}
 
 
 @dataclass(frozen=True)
@@ -60,6 +85,8 @@ class Suite:
     ``seeds`` is every row's number of seeds unless ``replay_seeds`` (the thesis's methods in
     replay mode, with ``replay_explorations``, default ``explorations``) or ``baseline_seeds``
     (per baseline) say otherwise: the costly rows can have fewer seeds than the thesis-mode ones.
+    ``task_steps`` gives a task a budget of its own (every row the same), ahead of ``steps``;
+    ``baseline_folder`` is where the baselines' files are (None: the package's ``baselines/``).
     """
 
     tasks: tuple[str, ...]
@@ -74,6 +101,8 @@ class Suite:
     replay_seeds: int | None = None
     replay_explorations: tuple[str, ...] | None = None
     baseline_seeds: tuple[tuple[str, int], ...] = ()
+    task_steps: tuple[tuple[str, int], ...] = ()
+    baseline_folder: Path | None = None
 
     def seeds_of(self, method: str, mode: str | None) -> int:
         """The number of seeds of a row: a baseline, or a thesis method in a mode."""
@@ -111,13 +140,33 @@ SUITES: dict[str, Suite] = {
         tuple(THESIS_METHODS),
         EXPLORATIONS,
         MODES,
-        tuple(BASELINES),
+        THESIS_BASELINES,
         seeds=10,
         replay_seeds=3,
         replay_explorations=("gaussian",),
         baseline_seeds=(("TQC", 3),),
     ),
-    "full": Suite(tuple(TASKS), tuple(THESIS_METHODS), EXPLORATIONS, MODES, tuple(BASELINES), seeds=10),
+    "full": Suite(
+        (*THESIS_TASKS, "Pendulum-v1", "MountainCarContinuous-v0"),
+        tuple(THESIS_METHODS),
+        EXPLORATIONS,
+        MODES,
+        THESIS_BASELINES,
+        seeds=10,
+    ),
+    # The standard tasks (issue 46): the seven variants in replay mode beside TD3, SAC and TQC with rl-zoo3's
+    # published entries, every row at the task's budget here: the zoo's 20,000 steps on Pendulum, else
+    # 100,000 (the zoo's are 50,000 to 1,000,000; experiments/standard-tasks.md gives the cost).
+    "standard": Suite(
+        STANDARD_TASKS,
+        tuple(THESIS_METHODS),
+        ("gaussian",),
+        ("replay",),
+        ("TD3", "SAC", "TQC"),
+        seeds=10,
+        task_steps=tuple((task, 20_000 if task == "Pendulum-v1" else 100_000) for task in STANDARD_TASKS),
+        baseline_folder=ZOO_BASELINES,
+    ),
 }
 
 
@@ -289,9 +338,11 @@ def zoo_algo(method: str) -> str:
     return BASELINES.get(method) or THESIS_METHODS[method]
 
 
-def config_path(method: str, mode: str | None) -> Path:
+def config_path(method: str, mode: str | None, baseline_folder: Path | None = None) -> Path:
+    """A method's file: the thesis's methods' of ``mode``; a baseline's in ``baseline_folder`` (None: the
+    package's ``baselines/``)."""
     if method in BASELINES:
-        return HYPERPARAMS / "baselines" / f"{BASELINES[method]}.yml"
+        return (baseline_folder or HYPERPARAMS / "baselines") / f"{BASELINES[method]}.yml"
     return HYPERPARAMS / str(mode) / f"{THESIS_METHODS[method]}.yml"
 
 
@@ -335,12 +386,12 @@ def build_grid(
             for exploration, mode in suite.variants(method):
                 if mode is not None and mode not in chosen_modes:
                     continue
-                path = config_path(method, mode)
+                path = config_path(method, mode, suite.baseline_folder)
                 entries = load_yaml(path)
                 if task not in entries:
                     raise ConfigError(f"{shown(path)}: no entry for task {task!r}")
                 entry = entries[task]
-                budget = steps or suite.steps or entry.get("n_timesteps")
+                budget = steps or dict(suite.task_steps).get(task) or suite.steps or entry.get("n_timesteps")
                 if not isinstance(budget, (int, float)) or budget < 1:
                     message = f"n_timesteps={budget!r}: expected a number of steps >= 1"
                     raise ConfigError(f"{shown(path)}: {task}: {message}")

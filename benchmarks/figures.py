@@ -35,6 +35,7 @@ COLORS = {
     "DDPG": "tab:gray",
     "TD3": "black",
     "TQC": "tab:cyan",
+    "SAC": "tab:pink",
 }
 LINESTYLES = {
     ("gaussian", "thesis"): "-",
@@ -52,7 +53,7 @@ PANELS = {
 
 def color(label: str) -> str:
     """The colour of a label's method (``"CAI-var gaussian thesis"`` -> CACLA+Var's)."""
-    return COLORS.get(label.split()[0], "tab:pink")
+    return COLORS.get(label.split()[0], "gold")
 
 
 def linestyle(label: str) -> str:

@@ -1,4 +1,4 @@
-"""The benchmark harness: every method of the thesis beside SB3's DDPG, TD3 and sb3-contrib's TQC.
+"""The benchmark harness: every method of the thesis beside SB3's DDPG, TD3 (and SAC) and sb3-contrib's TQC.
 
     python -m benchmarks.harness --suite quick --results results/quick
     python -m benchmarks.harness --suite thesis --results results/thesis --seeds 10
@@ -7,9 +7,11 @@
 Suites (``benchmarks.configs.SUITES``): ``quick`` (the seven methods with Gaussian exploration
 in thesis mode and DDPG and TD3, on the thesis's three tasks, 3 seeds, 10,000 steps),
 ``thesis`` (both explorations and both modes, 10 seeds, each task's ``n_timesteps``) and
-``full`` (also Pendulum-v1 and MountainCarContinuous-v0). Hyperparameters come from the YAML
-files the package ships, ``sb3_contcontrol/hyperparams/`` (rl-zoo3's format), and are checked, by building every
-model once, before any run starts.
+``full`` (also Pendulum-v1 and MountainCarContinuous-v0), and ``standard`` (Gymnasium's continuous-control
+tasks, the seven variants in replay mode beside TD3, SAC and TQC with rl-zoo3's published entries, copied
+in ``benchmarks/hyperparams/rl-zoo3/``). Hyperparameters come from the YAML files the package ships,
+``sb3_contcontrol/hyperparams/`` (rl-zoo3's format), and are checked, by building every model once, before
+any run starts.
 
 Each run is one process at a time (``--jobs`` at once, the number of cores by default; torch
 uses one thread per run), evaluated greedily every tenth (fifth in ``quick``) of its budget on

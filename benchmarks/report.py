@@ -45,7 +45,7 @@ from benchmarks import compute as compute_axis
 from benchmarks import figures as draw
 from benchmarks import statistics
 from benchmarks.atomic import write_text
-from benchmarks.configs import TASKS, TUNING_EPISODES, ConfigError
+from benchmarks.configs import BASELINES, TASKS, TUNING_EPISODES, ConfigError
 from benchmarks.records import load_runs, runs_file
 
 # The methods the thesis names as CAI's rivals, and its two variants with a remedy.
@@ -338,7 +338,7 @@ def verdict(summaries: dict[str, dict[str, Any]], ranked: list[str], unit: str) 
                 f"The thesis's headline does not hold here: the best CAI variant, {best_cai}, ranks {rank} of "
                 f"{len(scored)} ({summaries[best_cai]['mean']:.3f})."
             )
-        thesis_only = [label for label in others if label.split()[0] not in ("DDPG", "TD3", "TQC")]
+        thesis_only = [label for label in others if label.split()[0] not in BASELINES]
         if thesis_only and best_cai in scored[: scored.index(thesis_only[0]) + 1]:
             text.append(f"Among the thesis's four methods CAI is first ({best_cai} ahead of {thesis_only[0]}).")
         elif thesis_only:

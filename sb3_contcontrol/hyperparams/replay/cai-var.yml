@@ -71,3 +71,75 @@ MountainCarContinuous-v0:
   gamma: 0.99
   exploration_std: 0.5
   policy_kwargs: "dict(net_arch=[64, 64])"
+
+# The standard suite's tasks (benchmarks.configs.SUITES['standard']): Pendulum-v1's settings with
+# gamma 0.99 and the suite's budget, untuned, the starting point of each task's study.
+LunarLanderContinuous-v3:
+  policy: MlpPolicy
+  variance: true  # CACLA+Var
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
+  learning_rate: 0.001
+  buffer_size: 100000
+  batch_size: 64
+  learning_starts: 1000
+  tau: 0.005
+  n_timesteps: 100000
+  gamma: 0.99
+  exploration_std: 0.2
+  policy_kwargs: "dict(net_arch=[64, 64])"
+
+InvertedPendulum-v5:
+  policy: MlpPolicy
+  variance: true  # CACLA+Var
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
+  learning_rate: 0.001
+  buffer_size: 100000
+  batch_size: 64
+  learning_starts: 1000
+  tau: 0.005
+  n_timesteps: 100000
+  gamma: 0.99
+  exploration_std: 0.2
+  policy_kwargs: "dict(net_arch=[64, 64])"
+
+InvertedDoublePendulum-v5:
+  policy: MlpPolicy
+  variance: true  # CACLA+Var
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
+  learning_rate: 0.001
+  buffer_size: 100000
+  batch_size: 64
+  learning_starts: 1000
+  tau: 0.005
+  n_timesteps: 100000
+  gamma: 0.99
+  exploration_std: 0.2
+  policy_kwargs: "dict(net_arch=[64, 64])"
+
+Hopper-v5:
+  policy: MlpPolicy
+  variance: true  # CACLA+Var
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
+  learning_rate: 0.001
+  buffer_size: 100000
+  batch_size: 64
+  learning_starts: 1000
+  tau: 0.005
+  n_timesteps: 100000
+  gamma: 0.99
+  exploration_std: 0.2
+  policy_kwargs: "dict(net_arch=[64, 64])"
+
+HalfCheetah-v5:
+  policy: MlpPolicy
+  variance: true  # CACLA+Var
+  n_steps: 1  # one-step targets, as the other methods and DDPG here (the plain constructor takes 3)
+  learning_rate: 0.001
+  buffer_size: 100000
+  batch_size: 64
+  learning_starts: 1000
+  tau: 0.005
+  n_timesteps: 100000
+  gamma: 0.99
+  exploration_std: 0.2
+  policy_kwargs: "dict(net_arch=[64, 64])"
