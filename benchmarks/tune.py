@@ -41,10 +41,10 @@ from typing import Any
 import numpy as np
 
 from benchmarks.atomic import write_bytes
+from benchmarks.configs import STANDARD_TASKS, THESIS_TASKS
 
 STUDIES = Path(__file__).parent / "studies"
 THESIS_ALGOS = ("wf", "adhdp", "adhdp-delayed", "ia", "ia-delayed", "cai", "cai-var")
-THESIS_TASKS = ("ThesisTracking-v0", "ThesisTrackingObstacle-v0", "ThesisCartPole-v0")
 TUNING_SEED = 100
 SHIPPED = "shipped"  # validation's name for the file's entry run as it is
 
@@ -445,7 +445,13 @@ def main(argv: list[str] | None = None) -> None:
 
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--algos", nargs="+", default=list(THESIS_ALGOS), choices=THESIS_ALGOS)
-    parser.add_argument("--tasks", nargs="+", default=list(THESIS_TASKS), choices=THESIS_TASKS)
+    parser.add_argument(
+        "--tasks",
+        nargs="+",
+        default=list(THESIS_TASKS),
+        choices=[*THESIS_TASKS, *STANDARD_TASKS],
+        help="the thesis's tasks (default), or the standard suite's (their studies are replay mode's, --mode replay)",
+    )
     parser.add_argument("--mode", default="thesis", choices=["thesis", "replay"])
     parser.add_argument("--trials", type=int, default=24, help="trials in all, per study")
     parser.add_argument("--steps", type=int, default=100_000, help="steps per trial")
