@@ -652,6 +652,66 @@ def episodes_text(runs: list[dict[str, Any]]) -> str:
     )
 
 
+def _edges(method: str, values: dict[str, Any]) -> list[str]:
+    """The axes of a method's as-ran grid (``benchmarks.protocols.GRIDS``) with three or more values on which
+    ``values`` sits at the smallest or the largest: there the best may lie beyond the grid."""
+    from benchmarks.protocols import GRIDS, grid_kind
+
+    found = []
+    for axis, points in GRIDS[grid_kind(method)].items():
+        if len(points) >= 3 and values.get(axis) in (min(points), max(points)):
+            found.append(f"{axis} {'largest' if values[axis] == max(points) else 'smallest'}")
+    return found
+
+
+def choice_section(results: Path) -> list[str]:
+    """What each row's choice on the tuning seeds was (``RESULTS/chosen.json``, a protocol's folder): the
+    chosen grid point or trial, its values and score on the tuning episodes, and for a grid the other
+    points' scores and whether the choice is on the grid's edge. Empty without the file."""
+    path = results / "chosen.json"
+    if not path.exists():
+        return []
+    chosen = json.loads(path.read_text())
+    lines = [
+        "## The choice",
+        "",
+        "Each row's settings as chosen on the tuning seeds and the tuning episodes (`RESULTS/chosen.json`), "
+        "before any evaluation run: a grid's best point (its mean score over the tuning seeds; a diverged "
+        "point has none) or a study's best trial. *Edge*: an axis of three or more values on which the "
+        "chosen point is the smallest or the largest, so that a better setting may lie beyond the grid.",
+        "",
+    ]
+    for task in [task for task in TASKS if task in chosen]:
+        grid = any("point" in entry for entry in chosen[task].values())
+        lines += [f"### {task}", ""]
+        if grid:
+            lines += [
+                "| row | point | values | tuning score | other points: best, worst | diverged points | edge |",
+                "|---|---|---|---|---|---|---|",
+            ]
+        else:
+            lines += ["| row | trial | values | tuning score | trials |", "|---|---|---|---|---|"]
+        for row, entry in chosen[task].items():
+            values = ", ".join(f"{name} {value:g}" if isinstance(value, float) else f"{name} {value}"
+                               for name, value in entry["values"].items())  # fmt: skip
+            if "point" in entry:
+                means = entry["means"]
+                others = [mean for name, mean in means.items() if name != entry["point"] and mean is not None]
+                spread = f"{max(others):.3f}, {min(others):.3f}" if others else "–"
+                diverged = sum(mean is None for mean in means.values())
+                edge = "; ".join(_edges(row.split()[0], entry["values"])) or "–"
+                lines.append(
+                    f"| {row} | {entry['point']} | {values} | {_number(means[entry['point']])} | {spread} | "
+                    f"{diverged} | {edge} |"
+                )
+            else:
+                lines.append(
+                    f"| {row} | {entry['trial']} | {values} | {_number(entry['tuning_score'])} | {entry['trials']} |"
+                )
+        lines.append("")
+    return lines
+
+
 def build_report(results: Path, figures: bool = True) -> str:
     runs = load_runs(results)
     references_path = results / "references.json"
@@ -677,7 +737,7 @@ def build_report(results: Path, figures: bool = True) -> str:
     across = across_tasks(runs, references, results if figures else None)
     if not across:  # no headline to say it
         lines[2] += " " + episodes_text(runs)
-    lines += across
+    lines += across + choice_section(results)
     for task in [task for task in TASKS if task in by_task]:
         figure = None
         if figures:

@@ -275,3 +275,26 @@ def test_the_tuned_protocol_end_to_end_on_a_tiny_budget(tmp_path, monkeypatch):
     assert model.exploration == "epsilon_greedy"
     assert model.exploration_final_eps == pytest.approx(trial.params["exploration_final_eps"])
     assert model.gamma == pytest.approx(1 - trial.params["one_minus_gamma"])
+
+
+def test_the_report_shows_each_rows_choice_and_a_choice_on_the_grids_edge(tmp_path):
+    means = {f"p{i}": -1.0 + 0.1 * i for i in range(8)}
+    means["p2"] = None  # diverged
+    chosen = {
+        TASK: {
+            "TD3": {"point": "p7", "values": protocols.grid_points("TD3")["p7"], "tuning_seeds": [100], "means": means},
+            "CAI gaussian thesis": {"point": "p1", "values": protocols.grid_points("CAI")["p1"], "means": means},
+            "WF gaussian thesis": {"trial": 3, "tuning_score": -0.5, "values": {"gamma": 0.9}, "trials": 8},
+        }
+    }
+    (tmp_path / "chosen.json").write_text(json.dumps(chosen))
+    lines = report.choice_section(tmp_path)
+    rows = {line.split(" | ")[0]: line for line in lines if line.startswith("| ")}
+    # TD3's p7 is its grid's largest learning rate (of four) and largest τ (of two: no edge to speak of).
+    assert (
+        rows["| TD3"]
+        == "| TD3 | p7 | learning_rate 0.003, tau 0.02 | -0.300 | -0.400, -1.000 | 1 | learning_rate largest |"
+    )
+    assert rows["| CAI gaussian thesis"].endswith("| -0.900 | -0.300, -1.000 | 1 | – |")  # two-point axes only
+    assert rows["| WF gaussian thesis"] == "| WF gaussian thesis | 3 | gamma 0.9 | -0.500 | 8 |"
+    assert report.choice_section(tmp_path / "none") == []
