@@ -243,7 +243,8 @@ def targets_section(views: dict[str, dict[str, Any] | None]) -> list[str]:
         "seeds, a choice among the thesis-mode rows that favours them. Equal CPU-seconds: the cheaper row's "
         "median training CPU-seconds over its seeds; there the cheaper row has its final scores, and each "
         "run of the dearer row its last evaluation made within them (a run with none that early counts as "
-        "the floor, 0). CPU-seconds are the runs' own unless the protocol's folder has a compute axis. The "
+        "the floor, 0). CPU-seconds are the runs' own unless the protocol's folder has a compute axis "
+        "(`python -m benchmarks.compute --protocol PROTOCOL`, each row's cost a step measured in one sitting). The "
         "other protocol's rows are shown for comparison and count for no target.",
         "",
         "| protocol | task | best thesis-mode row | its IQM | "
