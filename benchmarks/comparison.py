@@ -210,6 +210,9 @@ def target_rows(view: dict[str, Any], baseline: str = TARGET_BASELINE) -> list[d
             "task": task, "best": best, "baseline": baseline,
             "best_iqm": _iqm(finals[best]), "baseline_iqm": _iqm(finals[baseline]),
             "cpu": None, "on_axis": bool(axis.get(best) and axis.get(baseline)),
+            "diverged": {label: sum(bool(run["failed"]) for run in runs[label]) for label in (best, baseline)},
+            "seeds": {label: len(runs[label]) for label in (best, baseline)},
+            "late_change": {label: late_change(runs[label], references) for label in (best, baseline)},
         }  # fmt: skip
         if None not in totals.values():
             seconds = min(totals.values())
@@ -222,6 +225,22 @@ def target_rows(view: dict[str, Any], baseline: str = TARGET_BASELINE) -> list[d
             row["cheaper"] = min(totals, key=totals.get)
         found.append(row)
     return found
+
+
+def late_change(runs: list[dict[str, Any]], references: dict[str, float], share: float = 0.8) -> float | None:
+    """How much a row was still learning at the end: the median over its runs (diverged ones left out) of the
+    normalised final score minus the normalised score of the last evaluation at or before ``share`` of the
+    budget; None without such runs."""
+    changes = []
+    for run in runs:
+        earlier = [point[1] for point in run.get("curve") or [] if point[0] <= share * run["steps"]]
+        if run["failed"] or not earlier:
+            continue
+        final, before = (
+            max(statistics.FLOOR, statistics.normalize(s, references)) for s in (run["final_score"], earlier[-1])
+        )
+        changes.append(final - before)
+    return float(np.median(changes)) if changes else None
 
 
 def _ratio_text(best: float, base: float) -> str:
@@ -244,13 +263,17 @@ def targets_section(views: dict[str, dict[str, Any] | None]) -> list[str]:
         "median training CPU-seconds over its seeds; there the cheaper row has its final scores, and each "
         "run of the dearer row its last evaluation made within them (a run with none that early counts as "
         "the floor, 0). CPU-seconds are the runs' own unless the protocol's folder has a compute axis "
-        "(`python -m benchmarks.compute --protocol PROTOCOL`, each row's cost a step measured in one sitting). The "
+        "(`python -m benchmarks.compute --protocol PROTOCOL`, each row's cost a step measured in one sitting). What "
+        "the runs show of a miss: the diverged runs of each side, and the last fifth, the median over a row's "
+        "runs of its normalised final score minus its score at 80% of the budget (well above 0: still learning "
+        "when the budget ended). The "
         "other protocol's rows are shown for comparison and count for no target.",
         "",
         "| protocol | task | best thesis-mode row | its IQM | "
         f"{TARGET_BASELINE} IQM | ratio | within {TARGET_MARGIN:.0%} | CPU-seconds | best row there | "
-        f"{TARGET_BASELINE} there | ahead (by) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        f"{TARGET_BASELINE} there | ahead (by) | diverged (best, {TARGET_BASELINE}) | last fifth (best, "
+        f"{TARGET_BASELINE}) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     measured = False
     for name, view in views.items():
@@ -271,6 +294,13 @@ def targets_section(views: dict[str, dict[str, Any] | None]) -> list[str]:
                     report._interval_text(row["baseline_at_cpu"]),
                     ahead,
                 ]
+            diverged, seeds, late = row["diverged"], row["seeds"], row["late_change"]
+            cells.append(", ".join(f"{diverged[label]}/{seeds[label]}" for label in (row["best"], row["baseline"])))
+            cells.append(
+                ", ".join(
+                    "–" if late[label] is None else f"{late[label]:+.3f}" for label in (row["best"], row["baseline"])
+                )
+            )
             lines.append("| " + " | ".join(cells) + " |")
     if not measured:
         lines = lines[:4] + [f"No protocol has evaluated {TARGET_BASELINE} beside a thesis-mode row yet.", ""]

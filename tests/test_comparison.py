@@ -79,6 +79,12 @@ def test_both_protocols_side_by_side_with_their_claims_and_the_targets_against_t
     assert "| CAI gaussian thesis | 0.855 [" in tuned and "| 0.94 (−6%) | yes |" in tuned
     # Equal CPU-seconds: CAI's whole run is 1 CPU-second; TD3's last evaluation within it is at step 5 (50).
     assert "| 1 (CAI gaussian thesis's budget) | 0.855 [" in tuned and "| 0.050 [" in tuned and "| yes (+0.80" in tuned
+    # What the runs show: none diverged; from 80% of the budget (step 50's 500 and 600) to the end, CAI gained
+    # 0.3545 and TD3 0.3045 in the median.
+    diverged, late = tuned.split(" | ")[-2:]
+    assert diverged == "0/10, 0/10" and [float(x) for x in late.strip(" |").split(", ")] == pytest.approx(
+        [0.3545, 0.3045], abs=6e-4
+    )
     assert targets["| as-ran"].split(" | ")[5] == "0.88 (−12%)" and "| no |" in targets["| as-ran"]
     for figure in ("protocols.png", "profiles.png"):
         assert (tmp_path / "figures" / figure).stat().st_size > 1000
