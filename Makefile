@@ -13,7 +13,7 @@ STAMP := $(VENV)/.installed
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --no-compile -c constraints.txt torch==2.13.0
-	$(PY) -m pip install --quiet --no-compile -c constraints.txt -e '.[dev,zoo,bench,ray,docs]'
+	$(PY) -m pip install --quiet --no-compile -c constraints.txt -e '.[dev,zoo,bench,ray,standard,docs]'
 	touch $(STAMP)
 
 # The main job: the benchmark harness's quick suite; leaves results/quick/report.md.

@@ -13,7 +13,7 @@ import torch as th
 import yaml
 
 from benchmarks import harness
-from benchmarks.configs import THESIS_METHODS, build_grid
+from benchmarks.configs import SUITES, THESIS_METHODS, build_grid
 from sb3_contcontrol import ADHDP, CAI, DelayedActorUpdates, InterpolatingActors, WireFitting
 from sb3_contcontrol.zoo import ALGORITHMS, THESIS_ALGOS, build_model, register
 from sb3_contcontrol.zoo.__main__ import main
@@ -315,9 +315,10 @@ def test_zoo_and_harness_build_the_same_model(path, env_id, tmp_path):
     mode, algo = path.parent.name, path.stem
     method = next(name for name, zoo_name in {**THESIS_METHODS, "DDPG": "ddpg", "TD3": "td3", "TQC": "tqc"}.items()
                   if zoo_name == algo)  # fmt: skip
+    suite = "full" if env_id in SUITES["full"].tasks else "standard"  # the standard suite's other tasks
     (spec,) = [
         spec
-        for spec in build_grid("full", seeds=1, methods=[method], tasks=[env_id], steps=500)
+        for spec in build_grid(suite, seeds=1, methods=[method], tasks=[env_id], steps=500)
         if spec.exploration in (None, "gaussian") and spec.mode in (None, mode)
     ]
     # Replay mode: learn within the 500 steps, so the updates are compared and not only the start.
