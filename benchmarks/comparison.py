@@ -263,7 +263,7 @@ def targets_section(views: dict[str, dict[str, Any] | None]) -> list[str]:
         "median training CPU-seconds over its seeds; there the cheaper row has its final scores, and each "
         "run of the dearer row its last evaluation made within them (a run with none that early counts as "
         "the floor, 0). CPU-seconds are the runs' own unless the protocol's folder has a compute axis "
-        "(`python -m benchmarks.compute --protocol PROTOCOL`, each row's cost a step measured in one sitting). What "
+        "(`RESULTS/compute.json`, each row's cost a step measured in one sitting). What "
         "the runs show of a miss: the diverged runs of each side, and the last fifth, the median over a row's "
         "runs of its normalised final score minus its score at 80% of the budget (well above 0: still learning "
         "when the budget ended). The "

@@ -2,7 +2,6 @@
 
     python -m benchmarks.compute --suite thesis --results benchmarks/results/thesis
     python -m benchmarks.compute --suite thesis --results benchmarks/results/thesis --tasks ThesisCartPole-v0
-    python -m benchmarks.compute --protocol as-ran --results benchmarks/results/as-ran   # its chosen rows
 
 A suite's runs are made over many sittings, and this shared machine's speed changes between them
 (by 5 to 8 times on 2026-12-17; ``benchmarks.scoring.speed_probe``), so the CPU-seconds each run
@@ -60,20 +59,6 @@ def configurations(specs: list[RunSpec]) -> dict[str, dict[str, RunSpec]]:
     for spec in sorted(specs, key=lambda spec: spec.seed):
         chosen.setdefault(spec.task, {}).setdefault(spec.label, spec)
     return chosen
-
-
-def protocol_configurations(
-    protocol: str, results: Path, tasks: list[str] | None = None, methods: list[str] | None = None
-) -> dict[str, dict[str, RunSpec]]:
-    """A protocol's chosen rows (``benchmarks.protocols``: ``RESULTS/chosen.json``) as configurations, one spec
-    per (task, label) as the evaluation runs them; the tasks with no choice yet are left out."""
-    from benchmarks.configs import THESIS_METHODS, THESIS_TASKS, select
-    from benchmarks.protocols import AS_RAN_BASELINES, evaluation_specs
-
-    chosen_tasks = select(tasks, THESIS_TASKS, "task")
-    chosen_methods = select(methods, (*THESIS_METHODS, *AS_RAN_BASELINES), "method")
-    specs = [spec for task in chosen_tasks for spec in evaluation_specs(protocol, task, chosen_methods, results)]
-    return configurations(specs)
 
 
 def measure_task(
@@ -176,12 +161,7 @@ def load(results: Path) -> dict[str, dict[str, float]]:
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--suite", default="thesis", help="quick, thesis or full")
-    parser.add_argument(
-        "--protocol",
-        choices=("as-ran", "tuned"),
-        help="measure a fair protocol's chosen rows instead of a suite's (RESULTS: the protocol's folder)",
-    )
-    parser.add_argument("--results", type=Path, required=True, help="the suite's (or protocol's) results folder")
+    parser.add_argument("--results", type=Path, required=True, help="the suite's results folder")
     parser.add_argument("--tasks", nargs="+", default=None, help="a subset of the suite's tasks")
     parser.add_argument(
         "--methods", nargs="+", default=None, help=f"a subset of the suite's methods (with {REFERENCE})"
@@ -194,10 +174,7 @@ def main(argv: list[str] | None = None) -> None:
         if args.steps < 1 or args.rounds < 1:
             raise ConfigError(f"--steps {args.steps} --rounds {args.rounds}: expected both >= 1")
         methods = args.methods and sorted(set(args.methods) | {REFERENCE})
-        if args.protocol:
-            by_task = protocol_configurations(args.protocol, args.results, args.tasks, methods)
-        else:
-            by_task = configurations(build_grid(args.suite, methods=methods, tasks=args.tasks))
+        by_task = configurations(build_grid(args.suite, methods=methods, tasks=args.tasks))
         path = args.results / FILE
         data = read(args.results)
         for task, specs in by_task.items():

@@ -333,6 +333,27 @@ def reaching_defaults(method: str, overrides: dict[str, Any]) -> dict[str, str]:
     return reaching
 
 
+# The as-ran protocol's grids (benchmarks.protocols), by kind of row: every row has GRID_SIZE points,
+# the product of its axes.
+GRIDS: dict[str, dict[str, list[float]]] = {
+    "actor and critic": {  # ADHDP, IA and CAI, plain and delayed or with the variance
+        "learning_rate": [0.01, 0.1],
+        "actor_learning_rate": [0.001, 0.01],
+        "reward_scale": [0.1, 1.0],
+    },
+    "one network": {"learning_rate": [0.003, 0.01, 0.03, 0.1], "reward_scale": [0.1, 1.0]},  # Wire Fitting
+    "baseline": {"learning_rate": [1e-4, 3e-4, 1e-3, 3e-3], "tau": [0.005, 0.02]},  # DDPG, TD3
+}
+GRID_SIZE = 8
+
+
+def grid_kind(method: str) -> str:
+    """Which of ``GRIDS`` a method's rows search."""
+    if method in BASELINES:
+        return "baseline"
+    return "one network" if method == "WF" else "actor and critic"
+
+
 def zoo_algo(method: str) -> str:
     """The rl-zoo3 algorithm name of a method of the grid."""
     return BASELINES.get(method) or THESIS_METHODS[method]

@@ -48,6 +48,8 @@ import numpy as np
 from benchmarks.atomic import write_json
 from benchmarks.configs import (
     BASELINES,
+    GRID_SIZE,
+    GRIDS,
     HELD_OUT_EPISODES,
     THESIS_METHODS,
     THESIS_TASKS,
@@ -55,6 +57,7 @@ from benchmarks.configs import (
     ConfigError,
     RunSpec,
     config_path,
+    grid_kind,
     select,
     zoo_algo,
 )
@@ -70,17 +73,6 @@ CURVE_EPISODES, FINAL_EPISODES, TUNING_EPISODE_COUNT = 20, 100, 10
 EXPLORATIONS = ("gaussian", "epsilon_greedy")
 AS_RAN_BASELINES = ("DDPG", "TD3")
 
-# The grids, by kind of row: every row has GRID_SIZE points, the product of its axes.
-GRIDS: dict[str, dict[str, list[float]]] = {
-    "actor and critic": {  # ADHDP, IA and CAI, plain and delayed or with the variance
-        "learning_rate": [0.01, 0.1],
-        "actor_learning_rate": [0.001, 0.01],
-        "reward_scale": [0.1, 1.0],
-    },
-    "one network": {"learning_rate": [0.003, 0.01, 0.03, 0.1], "reward_scale": [0.1, 1.0]},  # Wire Fitting
-    "baseline": {"learning_rate": [1e-4, 3e-4, 1e-3, 3e-3], "tau": [0.005, 0.02]},  # DDPG, TD3
-}
-GRID_SIZE = 8
 
 # The equal-budget protocol: every row's study has these many trials, none pruned, none queued.
 TUNED_TRIALS, TUNED_STARTUP_TRIALS = 8, 5
@@ -88,13 +80,6 @@ TUNED_TRIALS, TUNED_STARTUP_TRIALS = 8, 5
 # the version whose divergence the delayed updates are meant to cure (the claim needs it to be able to diverge).
 TUNED_POLICY_KWARGS = {"ADHDP": {"actor_output": "linear"}, "ADHDP-delayed": {"actor_output": "linear"}}
 STUDIES = Path(__file__).parent / "studies" / "tuned"
-
-
-def grid_kind(method: str) -> str:
-    """Which of ``GRIDS`` a method's rows search."""
-    if method in BASELINES:
-        return "baseline"
-    return "one network" if method == "WF" else "actor and critic"
 
 
 def grid_points(method: str) -> dict[str, dict[str, float]]:

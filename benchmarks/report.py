@@ -45,7 +45,7 @@ from benchmarks import compute as compute_axis
 from benchmarks import figures as draw
 from benchmarks import statistics
 from benchmarks.atomic import write_text
-from benchmarks.configs import BASELINES, TASKS, TUNING_EPISODES, ConfigError
+from benchmarks.configs import BASELINES, GRIDS, TASKS, TUNING_EPISODES, ConfigError, grid_kind
 from benchmarks.records import load_runs, runs_file
 
 # The methods the thesis names as CAI's rivals, and its two variants with a remedy.
@@ -653,10 +653,8 @@ def episodes_text(runs: list[dict[str, Any]]) -> str:
 
 
 def _edges(method: str, values: dict[str, Any]) -> list[str]:
-    """The axes of a method's as-ran grid (``benchmarks.protocols.GRIDS``) with three or more values on which
+    """The axes of a method's as-ran grid (``benchmarks.configs.GRIDS``) with three or more values on which
     ``values`` sits at the smallest or the largest: there the best may lie beyond the grid."""
-    from benchmarks.protocols import GRIDS, grid_kind
-
     found = []
     for axis, points in GRIDS[grid_kind(method)].items():
         if len(points) >= 3 and values.get(axis) in (min(points), max(points)):

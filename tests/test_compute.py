@@ -179,23 +179,3 @@ def test_the_report_puts_evaluations_on_the_compute_axis(tmp_path):
 
     (tmp_path / compute.FILE).unlink()
     assert "in CPU-seconds, **DDPG** (1.0)" in report.build_report(tmp_path, figures=False)
-
-
-def test_a_protocols_compute_axis_measures_its_chosen_rows(tmp_path):
-    """``--protocol``: the configurations are the rows as the protocol's evaluation runs them (the chosen
-    grid point's values on the protocol's file), one per row; a task with no choice has none."""
-    from benchmarks import protocols
-
-    task = "ThesisTracking-v0"
-    chosen = {
-        label: {"point": point, "values": protocols.grid_points(method)[point], "means": {}}
-        for label, method, point in (("TD3", "TD3", "p7"), ("CAI gaussian thesis", "CAI", "p3"))
-    }
-    (tmp_path / "chosen.json").write_text(json.dumps({task: chosen}))
-    found = compute.protocol_configurations("as-ran", tmp_path, methods=["CAI", "TD3"])
-    assert list(found) == [task] and sorted(found[task]) == ["CAI gaussian thesis", "TD3"]
-    td3 = found[task]["TD3"]
-    assert (td3.hyperparams["learning_rate"], td3.hyperparams["tau"]) == (0.003, 0.02) and td3.seed == 0
-    assert td3.config_file == "benchmarks/hyperparams/as-ran/baselines/td3.yml"
-    cai = found[task]["CAI gaussian thesis"]
-    assert cai.hyperparams["exploration_std"] == 0.1 and cai.hyperparams["actor_learning_rate"] == 0.01
