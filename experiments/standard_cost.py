@@ -28,17 +28,9 @@ from typing import Any
 import numpy as np
 
 from benchmarks.atomic import write_json
+from benchmarks.configs import STANDARD_TASKS as TASKS
 from benchmarks.scoring import speed_probe
 
-TASKS = (
-    "Pendulum-v1",
-    "MountainCarContinuous-v0",
-    "LunarLanderContinuous-v3",
-    "InvertedPendulum-v5",
-    "InvertedDoublePendulum-v5",
-    "Hopper-v5",
-    "HalfCheetah-v5",
-)
 BASELINES = ("td3", "sac", "tqc")
 THESIS = {"CAI thesis": ("CAI", True), "CAI replay": ("CAI", False), "ADHDP replay": ("ADHDP", False)}
 VARIANTS, TRIALS, SEEDS = 7, 8, 10
