@@ -158,6 +158,34 @@ def load(results: Path) -> dict[str, dict[str, float]]:
     return per_step(read(results))
 
 
+STEPS, ROUNDS = 500, 3  # the defaults: timed steps per configuration and round, and rounds
+
+
+def measure(
+    by_task: dict[str, dict[str, RunSpec]],
+    results: Path,
+    steps: int = STEPS,
+    rounds: int = ROUNDS,
+    again: bool = False,
+    log: Any = print,
+) -> Path:
+    """Measure each task of ``by_task`` ({task: {label: spec}}, e.g. :func:`configurations`' answer) with
+    :func:`measure_task` and write it to ``results/compute.json`` as soon as it is done; a task already in the
+    file is kept unless ``again``. Returns the file's path."""
+    if steps < 1 or rounds < 1:
+        raise ConfigError(f"steps={steps}, rounds={rounds}: expected both >= 1")
+    path = results / FILE
+    data = read(results)
+    for task, specs in by_task.items():
+        if task in data["tasks"] and not again:
+            log(f"{task}: already measured ({data['tasks'][task]['date']}); --again to measure it again")
+            continue
+        log(f"{task}: {len(specs)} configurations, {rounds} rounds of {steps} steps")
+        data["tasks"][task] = measure_task(specs, steps, rounds, log=log)
+        write_json(path, data)
+    return path
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--suite", default="thesis", help="quick, thesis or full")
@@ -166,8 +194,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument(
         "--methods", nargs="+", default=None, help=f"a subset of the suite's methods (with {REFERENCE})"
     )
-    parser.add_argument("--steps", type=int, default=500, help="timed steps per configuration and round")
-    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--steps", type=int, default=STEPS, help="timed steps per configuration and round")
+    parser.add_argument("--rounds", type=int, default=ROUNDS)
     parser.add_argument("--again", action="store_true", help="measure the tasks already in the file again")
     args = parser.parse_args(argv)
     try:
@@ -175,15 +203,9 @@ def main(argv: list[str] | None = None) -> None:
             raise ConfigError(f"--steps {args.steps} --rounds {args.rounds}: expected both >= 1")
         methods = args.methods and sorted(set(args.methods) | {REFERENCE})
         by_task = configurations(build_grid(args.suite, methods=methods, tasks=args.tasks))
-        path = args.results / FILE
-        data = read(args.results)
-        for task, specs in by_task.items():
-            if task in data["tasks"] and not args.again:
-                print(f"{task}: already measured ({data['tasks'][task]['date']}); --again to measure it again")
-                continue
-            print(f"{task}: {len(specs)} configurations, {args.rounds} rounds of {args.steps} steps", flush=True)
-            data["tasks"][task] = measure_task(specs, args.steps, args.rounds, log=lambda line: print(line, flush=True))
-            write_json(path, data)
+        path = measure(
+            by_task, args.results, args.steps, args.rounds, args.again, log=lambda line: print(line, flush=True)
+        )
     except ConfigError as error:
         parser.exit(2, f"error: {error}\n")
     print(path)
