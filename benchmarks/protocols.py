@@ -6,6 +6,7 @@ evaluation seeds 0-9 and on held-out episodes that no tuning has seen.
     python -m benchmarks.protocols as-ran --stage choose                 # writes RESULTS/chosen.json
     python -m benchmarks.protocols tuned --jobs 2                        # studies, choice, evaluation
     python -m benchmarks.protocols tuned --stage cost                    # trials and runs: spent, to go
+    python -m benchmarks.protocols as-ran --stage compute                # the compute axis, run alone
     python -m benchmarks.report benchmarks/results/as-ran                # the report of what is recorded
 
 ``as-ran``: the thesis's variants as the thesis ran them, with its own choices and none of this
@@ -32,6 +33,12 @@ Runs are the harness's (``benchmarks.harness.run_grid``): one process each, resu
 done one after the other, each to its evaluation, so a stopped command leaves whole tasks behind it.
 The evaluation refuses to go on when the machine has become slower than when its saved runs were
 made (``--max-slowdown``); the grid does not check, since only its scores are used.
+
+The CPU-seconds the runs record were measured over many sittings at different speeds of this shared
+machine; the protocol's compute axis (``--stage compute``, ``RESULTS/compute.json``) measures every
+chosen row of a task in one sitting instead (``benchmarks.compute``), and the report and the
+comparison use it where it exists. It is not part of ``all``: it is run on its own, on an idle
+machine, once every row of the task is chosen.
 """
 
 import argparse
@@ -356,6 +363,32 @@ def evaluation_specs(protocol: str, task: str, methods: tuple[str, ...], results
     return specs
 
 
+def measure_compute(
+    protocol: str, tasks: tuple[str, ...], methods: tuple[str, ...], results: Path, again: bool = False
+) -> Path:
+    """The protocol's compute axis: each chosen row's CPU-seconds per step on each task, all of a task's rows
+    measured in one sitting against DDPG's (``benchmarks.compute.measure``), into ``RESULTS/compute.json``.
+
+    A task is measured only when every row of ``methods`` is chosen on it, DDPG among them: an axis with
+    rows missing would be measured again, in another sitting, when they came.
+    """
+    from benchmarks import compute
+
+    if compute.REFERENCE not in methods:
+        raise ConfigError(f"methods={list(methods)}: the compute axis needs its reference, {compute.REFERENCE}")
+    by_task = {}
+    for task in tasks:
+        specs = evaluation_specs(protocol, task, methods, results)
+        missing = sorted({label(*row) for row in rows(methods)} - {spec.label for spec in specs})
+        if missing:
+            raise ConfigError(
+                f"task {task!r}: rows not chosen yet, {missing}; run the {protocol} protocol's choice "
+                "(--stage choose) before its compute axis"
+            )
+        by_task[task] = compute.configurations(specs)[task]
+    return compute.measure(by_task, results, again=again, log=lambda line: print(line, flush=True))
+
+
 def _episodes(run: dict[str, Any]) -> int:
     """The evaluation episodes a run was scored on in all: its curve's points but the last, each of
     ``eval_episodes`` (10 where not recorded, the suites' number), and the last, its final scores."""
@@ -473,19 +506,26 @@ def run(
     results: Path,
     jobs: int | None,
     max_slowdown: float | None = 1.5,
+    again: bool = False,
 ) -> None:
     """Do ``stage`` of ``protocol`` for ``tasks``, one task after another: ``grid`` (as-ran) or ``study``
-    (tuned), ``choose``, ``evaluate``, or ``all`` three; ``cost`` prints the cost table instead.
+    (tuned), ``choose``, ``evaluate``, or ``all`` three; ``cost`` prints the cost table instead, and
+    ``compute`` measures the chosen rows' compute axis (:func:`measure_compute`; not part of ``all``: run it
+    alone, with nothing else on the machine).
 
     :param max_slowdown: the evaluation's check of the machine's speed against its saved runs
         (``benchmarks.harness.check_machine_speed``; 0: none). The grid has none: a grid run is used
         only for its score, never for its CPU-seconds.
+    :param again: ``compute``: measure the tasks already in ``RESULTS/compute.json`` again
     """
     from benchmarks.harness import run_grid, write_references
     from benchmarks.report import write_report
 
     if stage == "cost":
         print("\n".join(cost_table(protocol, tasks, methods, results, RESULTS / "thesis")))
+        return
+    if stage == "compute":
+        print(measure_compute(protocol, tasks, methods, results, again))
         return
     for task in tasks:
         if stage in ("grid", "all") and protocol == "as-ran":
@@ -512,9 +552,10 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument(
         "--stage",
         default="all",
-        choices=["grid", "study", "choose", "evaluate", "all", "cost"],
+        choices=["grid", "study", "choose", "evaluate", "all", "cost", "compute"],
         help="grid: as-ran's; study: tuned's; cost: print the runs planned and recorded, the core-hours spent "
-        "and an estimate of the rest",
+        "and an estimate of the rest; compute: measure the chosen rows' CPU-seconds per step, all of a task's in "
+        "one sitting (run it alone, after the choice)",
     )
     parser.add_argument("--tasks", nargs="+", default=None, help="a subset of the thesis's tasks, in this order")
     parser.add_argument("--methods", nargs="+", default=None, help="a subset of the rows' methods")
@@ -529,6 +570,7 @@ def main(argv: list[str] | None = None) -> None:
         help="the evaluation stops when the machine is this many times slower than when its saved runs were "
         "made (0: no check; the grid is never checked)",
     )
+    parser.add_argument("--again", action="store_true", help="compute: measure the tasks already measured again")
     args = parser.parse_args(argv)
     first = {"as-ran": "grid", "tuned": "study"}[args.protocol]
     if args.stage in ("grid", "study") and args.stage != first:
@@ -537,7 +579,7 @@ def main(argv: list[str] | None = None) -> None:
         tasks = select(args.tasks, THESIS_TASKS, "task")
         methods = select(args.methods, (*THESIS_METHODS, *AS_RAN_BASELINES), "method")
         results = args.results or RESULTS / args.protocol
-        run(args.protocol, args.stage, tasks, methods, results, args.jobs, args.max_slowdown)
+        run(args.protocol, args.stage, tasks, methods, results, args.jobs, args.max_slowdown, args.again)
     except ConfigError as error:
         parser.exit(2, f"error: {error}\n")
 

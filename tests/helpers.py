@@ -1,4 +1,5 @@
-"""Helpers for the tests of the learning rules: build a model and feed it one chosen transition."""
+"""Helpers for the tests: build a model and feed it one chosen transition (the learning rules); fake models on
+a fake clock (the compute axis)."""
 
 import copy
 
@@ -100,3 +101,32 @@ def assert_polyak_step(model, pairs, tau):
     for old_target, (network, target) in zip(before, pairs, strict=True):
         for old, new, moved in zip(old_target.parameters(), network.parameters(), target.parameters(), strict=True):
             th.testing.assert_close(moved, (1 - tau) * old + tau * new)
+
+
+class Clock:
+    """A process clock the fake models advance by exactly their work."""
+
+    def __init__(self):
+        self.now = 0.0
+
+    def __call__(self):
+        return self.now
+
+
+class FakeModel:
+    """Costs ``cost`` clock-seconds a step in each round's ``learn`` (``slowdown`` times that in ``slow_rounds``)."""
+
+    def __init__(self, clock, cost, learning_starts=0, fail_at_call=None, slow_calls=(), slowdown=1.0):
+        self.clock, self.cost, self.learning_starts = clock, cost, learning_starts
+        self.calls, self.fail_at_call, self.slow_calls, self.slowdown = 0, fail_at_call, slow_calls, slowdown
+        self.warm_up = None
+        self.env = type("Env", (), {"close": lambda self: None})()
+
+    def learn(self, steps, reset_num_timesteps=True, callback=None):
+        self.calls += 1
+        if self.calls == 1:
+            self.warm_up = steps
+            return
+        if self.calls == self.fail_at_call:
+            raise FloatingPointError("non-finite action")
+        self.clock.now += steps * self.cost * (self.slowdown if self.calls in self.slow_calls else 1.0)

@@ -4,49 +4,10 @@ import json
 
 import pytest
 
-from benchmarks import compute, report, scoring
+from benchmarks import compute, report
 from benchmarks.configs import ConfigError, build_grid
+from tests.helpers import FakeModel
 from tests.test_harness import saved_run, write_runs
-
-
-class Clock:
-    """A process clock the fake models advance by exactly their work."""
-
-    def __init__(self):
-        self.now = 0.0
-
-    def __call__(self):
-        return self.now
-
-
-class FakeModel:
-    """Costs ``cost`` clock-seconds a step in each round's ``learn`` (``slowdown`` times that in ``slow_rounds``)."""
-
-    def __init__(self, clock, cost, learning_starts=0, fail_at_call=None, slow_calls=(), slowdown=1.0):
-        self.clock, self.cost, self.learning_starts = clock, cost, learning_starts
-        self.calls, self.fail_at_call, self.slow_calls, self.slowdown = 0, fail_at_call, slow_calls, slowdown
-        self.warm_up = None
-        self.env = type("Env", (), {"close": lambda self: None})()
-
-    def learn(self, steps, reset_num_timesteps=True, callback=None):
-        self.calls += 1
-        if self.calls == 1:
-            self.warm_up = steps
-            return
-        if self.calls == self.fail_at_call:
-            raise FloatingPointError("non-finite action")
-        self.clock.now += steps * self.cost * (self.slowdown if self.calls in self.slow_calls else 1.0)
-
-
-@pytest.fixture
-def fake_models(monkeypatch):
-    """Replaces the harness's model builder by fake models, keyed by label, on a fake clock."""
-    clock = Clock()
-    models = {}
-    monkeypatch.setattr(compute, "_clock", clock)
-    monkeypatch.setattr(scoring, "speed_probe", lambda: 0.5)
-    monkeypatch.setattr(compute, "make_model", lambda spec, seed=None: models[spec.label])
-    return clock, models
 
 
 def specs_of(labels):

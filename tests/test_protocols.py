@@ -10,6 +10,7 @@ from torch import nn
 from benchmarks import protocols, report
 from benchmarks.configs import HELD_OUT_EPISODES, THESIS_METHODS, TUNING_EPISODES
 from benchmarks.records import load_runs, save_run
+from tests.helpers import FakeModel
 
 TASK = "ThesisTracking-v0"
 
@@ -298,3 +299,42 @@ def test_the_report_shows_each_rows_choice_and_a_choice_on_the_grids_edge(tmp_pa
     assert rows["| CAI gaussian thesis"].endswith("| -0.900 | -0.300, -1.000 | 1 | – |")  # two-point axes only
     assert rows["| WF gaussian thesis"] == "| WF gaussian thesis | 3 | gamma 0.9 | -0.500 | 8 |"
     assert report.choice_section(tmp_path / "none") == []
+
+
+def test_the_compute_axis_measures_the_chosen_rows_in_one_sitting_and_refuses_a_task_with_rows_missing(
+    tmp_path, fake_models, monkeypatch
+):
+    from benchmarks import compute
+
+    clock, models = fake_models
+    models["DDPG"] = FakeModel(clock, 0.004)
+    models["CAI gaussian thesis"] = FakeModel(clock, 0.001)
+    built = []
+    monkeypatch.setattr(compute, "make_model", lambda spec, seed=None: built.append(spec) or models[spec.label])
+    chosen = {
+        TASK: {
+            "CAI gaussian thesis": {"values": protocols.grid_points("CAI")["p3"]},
+            "DDPG": {"values": protocols.grid_points("DDPG")["p5"]},
+        }
+    }
+    (tmp_path / "chosen.json").write_text(json.dumps(chosen))
+    with pytest.raises(protocols.ConfigError, match=r"rows not chosen yet, \['CAI epsilon_greedy thesis'\]"):
+        protocols.run("as-ran", "compute", (TASK,), ("CAI", "DDPG"), tmp_path, 1)
+    with pytest.raises(protocols.ConfigError, match="needs its reference, DDPG"):
+        protocols.run("as-ran", "compute", (TASK,), ("CAI",), tmp_path, 1)
+    assert not built and not (tmp_path / "compute.json").exists()
+
+    chosen[TASK]["CAI epsilon_greedy thesis"] = {"values": protocols.grid_points("CAI")["p1"]}
+    (tmp_path / "chosen.json").write_text(json.dumps(chosen))
+    models["CAI epsilon_greedy thesis"] = FakeModel(clock, 0.002)
+    protocols.run("as-ran", "compute", (TASK,), ("CAI", "DDPG"), tmp_path, 1)
+    # One model per chosen row, built with its chosen values on the first evaluation seed.
+    assert sorted(spec.label for spec in built) == ["CAI epsilon_greedy thesis", "CAI gaussian thesis", "DDPG"]
+    for spec in built:
+        assert spec.seed == 0 and spec.hyperparams.items() >= chosen[TASK][spec.label]["values"].items()
+    axis = compute.load(tmp_path)[TASK]
+    assert axis == {
+        "DDPG": pytest.approx(0.004),
+        "CAI gaussian thesis": pytest.approx(0.001),
+        "CAI epsilon_greedy thesis": pytest.approx(0.002),
+    }
