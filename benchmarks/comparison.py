@@ -173,11 +173,6 @@ def scores_at_cpu(runs: list[dict[str, Any]], seconds: float, per_step: float | 
     return scores
 
 
-def _normalised(scores: list[float | None], references: dict[str, float]) -> np.ndarray:
-    floor = statistics.FLOOR
-    return np.array([floor if s is None else max(floor, statistics.normalize(s, references)) for s in scores])
-
-
 def _iqm(scores: np.ndarray) -> tuple[float, float, float]:
     return statistics.task_estimates(scores)["iqm"]
 
@@ -197,8 +192,10 @@ def target_rows(view: dict[str, Any], baseline: str = TARGET_BASELINE) -> list[d
         thesis = [label for label in runs if label.endswith(" thesis")]
         if baseline not in runs or not thesis:
             continue
-        finals = {label: _normalised([None if r["failed"] else r["final_score"] for r in runs[label]], references)
-                  for label in [*thesis, baseline]}  # fmt: skip
+        finals = {
+            label: statistics.floored([None if r["failed"] else r["final_score"] for r in runs[label]], references)
+            for label in [*thesis, baseline]
+        }
         best = max(thesis, key=lambda label: _iqm(finals[label])[0])
         axis = view["compute"].get(task, {})
         totals = {}
@@ -218,7 +215,7 @@ def target_rows(view: dict[str, Any], baseline: str = TARGET_BASELINE) -> list[d
             seconds = min(totals.values())
             row["cpu"] = seconds
             at = {
-                label: _normalised(scores_at_cpu(runs[label], seconds, axis.get(label)), references)
+                label: statistics.floored(scores_at_cpu(runs[label], seconds, axis.get(label)), references)
                 for label in (best, baseline)
             }
             row["best_at_cpu"], row["baseline_at_cpu"] = _iqm(at[best]), _iqm(at[baseline])
@@ -236,9 +233,7 @@ def late_change(runs: list[dict[str, Any]], references: dict[str, float], share:
         earlier = [point[1] for point in run.get("curve") or [] if point[0] <= share * run["steps"]]
         if run["failed"] or not earlier:
             continue
-        final, before = (
-            max(statistics.FLOOR, statistics.normalize(s, references)) for s in (run["final_score"], earlier[-1])
-        )
+        final, before = statistics.floored([run["final_score"], earlier[-1]], references)
         changes.append(final - before)
     return float(np.median(changes)) if changes else None
 

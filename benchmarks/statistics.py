@@ -114,6 +114,12 @@ def normalize(score: float, references: dict[str, float]) -> float:
     return (score - references["random"]) / (reference - references["random"])
 
 
+def floored(scores: list[float | None], references: dict[str, float]) -> np.ndarray:
+    """One task's scores normalised (:func:`normalize`) and floored at ``FLOOR``; a diverged run (None)
+    scores the floor, as a run that ends below random does."""
+    return np.array([FLOOR if s is None else max(FLOOR, normalize(s, references)) for s in scores], dtype=float)
+
+
 def score_matrices(
     finals: dict[str, dict[str, list[float | None]]], references: dict[str, dict[str, float]]
 ) -> tuple[dict[str, np.ndarray], list[str]]:
@@ -139,10 +145,7 @@ def score_matrices(
     runs = {label: min(len(finals[label][task]) for task in tasks) for label in labels}
     matrices = {}
     for label in labels:
-        columns = []
-        for task in tasks:
-            scores = finals[label][task][: runs[label]]
-            columns.append([FLOOR if s is None else max(FLOOR, normalize(s, references[task])) for s in scores])
+        columns = [floored(finals[label][task][: runs[label]], references[task]) for task in tasks]
         matrices[label] = np.array(columns, dtype=float).T
     return matrices, tasks
 

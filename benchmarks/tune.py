@@ -42,9 +42,9 @@ import numpy as np
 
 from benchmarks.atomic import write_bytes
 from benchmarks.configs import STANDARD_TASKS, THESIS_TASKS
+from sb3_contcontrol.zoo.config import THESIS_ALGOS
 
 STUDIES = Path(__file__).parent / "studies"
-THESIS_ALGOS = ("wf", "adhdp", "adhdp-delayed", "ia", "ia-delayed", "cai", "cai-var")
 TUNING_SEED = 100
 SHIPPED = "shipped"  # validation's name for the file's entry run as it is
 
