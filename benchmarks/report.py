@@ -604,10 +604,16 @@ def compute_paragraph(measurements: dict[str, Any], tasks: list[str], runs: list
     axis = compute_axis.per_step(measurements)
     data = measurements["tasks"]
     measured = [task for task in tasks if axis.get(task)]
+    protocol = protocol_name(runs or [])
+    command = (
+        f"python -m benchmarks.protocols {protocol} --stage compute"
+        if protocol
+        else "python -m benchmarks.compute --results RESULTS"
+    )
     if not measured:
         return (
-            "Compute axis: not measured (`python -m benchmarks.compute --results RESULTS`), so CPU-seconds are "
-            "the runs' own, which compare only between runs made at one machine speed."
+            f"Compute axis: not measured (`{command}`), so CPU-seconds are the runs' own, which compare only "
+            "between runs made at one machine speed."
         )
     when = "; ".join(
         f"{task} {data[task]['date']}, probe {np.mean(data[task]['probe_cpu_seconds']):.3f} s" for task in measured
@@ -615,7 +621,7 @@ def compute_paragraph(measurements: dict[str, Any], tasks: list[str], runs: list
     text = (
         "Compute axis: CPU-seconds in the learning curves, the level tables and the throughput tables are each "
         "configuration's training CPU-seconds per step, all measured in turns in one sitting per task "
-        f"(`python -m benchmarks.compute`; {when}), times the steps; the runs' own CPU-seconds, made over "
+        f"(`{command}`; {when}), times the steps; the runs' own CPU-seconds, made over "
         "sittings at different machine speeds, stay beside them."
     )
     missing = [task for task in tasks if task not in measured]

@@ -140,3 +140,12 @@ def test_the_report_puts_evaluations_on_the_compute_axis(tmp_path):
 
     (tmp_path / compute.FILE).unlink()
     assert "in CPU-seconds, **DDPG** (1.0)" in report.build_report(tmp_path, figures=False)
+
+
+def test_the_report_names_the_command_that_measures_its_folders_axis():
+    runs = [saved_run("CAI gaussian thesis", 0, 500.0, [[20, 500.0]])]
+    empty = {"tasks": {}}
+    assert "`python -m benchmarks.compute --results RESULTS`" in report.compute_paragraph(empty, ["x"], runs)
+    for run in runs:  # a protocol's run: scored on held-out episodes, from the protocol's own file
+        run.update(eval_seed=20000, config_file="benchmarks/hyperparams/as-ran/thesis/cai.yml")
+    assert "`python -m benchmarks.protocols as-ran --stage compute`" in report.compute_paragraph(empty, ["x"], runs)
