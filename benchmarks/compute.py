@@ -3,9 +3,10 @@
     python -m benchmarks.compute --suite thesis --results benchmarks/results/thesis
     python -m benchmarks.compute --suite thesis --results benchmarks/results/thesis --tasks ThesisCartPole-v0
 
-A suite's runs are made over many sittings, and this shared machine's speed changes between them
-(by 5 to 8 times on 2026-12-17; ``benchmarks.scoring.speed_probe``), so the CPU-seconds each run
-records compare two methods only when both were made at the same speed. The training scores do
+A suite's runs are made over many sittings, and a shared machine's speed can change between them
+(``benchmarks.scoring.speed_probe`` measures it; the research record gives changes of several times on
+one machine), so the CPU-seconds each run records compare two methods only when both were made at the
+same speed. The training scores do
 not depend on it (a seed's run repeats its score to the last digit), so the compute axis is
 measured apart from them: for each task, every configuration of the suite on it (its method,
 exploration, mode and settings, as the harness builds it) is built once and warmed up past its
