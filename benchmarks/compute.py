@@ -6,8 +6,8 @@
 A suite's runs are made over many sittings, and a shared machine's speed can change between them
 (``benchmarks.scoring.speed_probe`` measures it; the research record gives changes of several times on
 one machine), so the CPU-seconds each run records compare two methods only when both were made at the
-same speed. The training scores do
-not depend on it (a seed's run repeats its score to the last digit), so the compute axis is
+same speed. The training scores do not depend on it (a seed's run repeats its score to the last
+digit), so the compute axis is
 measured apart from them: for each task, every configuration of the suite on it (its method,
 exploration, mode and settings, as the harness builds it) is built once and warmed up past its
 ``learning_starts``; then, in ``--rounds`` rounds, each configuration in turn trains ``--steps``
@@ -200,8 +200,6 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--again", action="store_true", help="measure the tasks already in the file again")
     args = parser.parse_args(argv)
     try:
-        if args.steps < 1 or args.rounds < 1:
-            raise ConfigError(f"--steps {args.steps} --rounds {args.rounds}: expected both >= 1")
         methods = args.methods and sorted(set(args.methods) | {REFERENCE})
         by_task = configurations(build_grid(args.suite, methods=methods, tasks=args.tasks))
         path = measure(

@@ -34,8 +34,8 @@ done one after the other, each to its evaluation, so a stopped command leaves wh
 The evaluation refuses to go on when the machine has become slower than when its saved runs were
 made (``--max-slowdown``); the grid does not check, since only its scores are used.
 
-The CPU-seconds the runs record were measured over many sittings at different speeds of this shared
-machine; the protocol's compute axis (``--stage compute``, ``RESULTS/compute.json``) measures every
+The CPU-seconds the runs record are measured over many sittings, at whatever speed a shared machine
+has in each; the protocol's compute axis (``--stage compute``, ``RESULTS/compute.json``) measures every
 chosen row of a task in one sitting instead (``benchmarks.compute``), and the report and the
 comparison use it where it exists. It is not part of ``all``: it is run on its own, on an idle
 machine, once every row of the task is chosen.
