@@ -3,12 +3,14 @@
 import json
 import os
 import shutil
+from pathlib import Path
 
 import pytest
 
 from benchmarks import configs, harness, records, report
 from benchmarks.configs import ConfigError, build_grid
 
+ROOT = Path(__file__).resolve().parents[1]
 TINY = {"suite_name": "quick", "seeds": 2, "methods": ["CAI", "DDPG"], "tasks": ["ThesisTracking-v0"], "steps": 300}
 
 
@@ -288,6 +290,19 @@ def test_the_shipped_files_runs_keep_their_fingerprints_after_td_error_clip():
     """WireFitting's td_error_clip came after the freeze with the default None (no clip): no run is stale for it."""
     assert "algorithm.td_error_clip" not in configs.frozen_defaults("WF")
     assert "algorithm.td_error_clip" not in configs.changed_defaults("WF")
+
+
+@pytest.mark.parametrize("suite", ["quick", "thesis"])
+def test_the_committed_suite_runs_are_the_runs_the_shipped_files_make(suite):
+    """benchmarks/results/SUITE holds, for every run of the suite as the shipped files give it now, a run of
+    that configuration and nothing else: an entry changed without its runs made again would leave the
+    committed report (and the README's headline, made from it) with numbers the shipped files do not make."""
+    specs = build_grid(suite)
+    recorded = records.by_id(ROOT / "benchmarks" / "results" / suite)
+    stale = [spec.run_id for spec in specs if not harness.finished(recorded, spec)]
+    command = f"python -m benchmarks.harness --suite {suite} --results benchmarks/results/{suite}"
+    assert not stale, f"{len(stale)} runs made from other settings than the shipped ones ({command} redoes them)"
+    assert set(recorded) == {spec.run_id for spec in specs}
 
 
 def test_env_wrapper_with_keywords_wraps_the_training_env():
