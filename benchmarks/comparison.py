@@ -42,21 +42,26 @@ VERDICTS = ("holds", "reversed", "not settled", "no verdict")
 
 def protocol_view(results: Path) -> dict[str, Any] | None:
     """One protocol's evaluation, as the comparison reads it: its runs, references, normalised score
-    matrices (``statistics.score_matrices``), aggregates and claims; None before any evaluation run with
+    matrices (``statistics.score_matrices``), aggregates and claims, over the tasks whose evaluation is
+    complete; ``partial`` holds the others' runs recorded and planned. None before any evaluation run with
     references is recorded."""
     runs = [run for run in load_runs(results) if run.get("eval_seed") is not None]
     path = results / "references.json"
     if not runs or not path.exists():
         return None
     references = json.loads(path.read_text())
-    matrices, tasks = statistics.score_matrices(report.final_scores(runs), references)
+    finals = report.final_scores(runs)
+    expected = report.expected_evaluation(results)
+    matrices, tasks = statistics.score_matrices(finals, references, expected)
     if not matrices:
         return None
+    progress = statistics.evaluation_progress(finals, expected or {})
     return {
         "results": results,
         "runs": runs,
         "references": references,
         "tasks": tasks,
+        "partial": {task: count for task, count in sorted(progress.items()) if task not in tasks},
         "matrices": matrices,
         "per_task": {label: matrix.shape[0] for label, matrix in matrices.items()},
         "estimates": statistics.aggregates(matrices),
@@ -79,11 +84,21 @@ def headline(views: dict[str, dict[str, Any] | None]) -> list[str]:
         commands = "; ".join(f"`python -m benchmarks.protocols {name} --jobs 2`" for name in views)
         return [*lines, f"No protocol has evaluation runs yet ({commands}).", ""]
     covered = "; ".join(f"{name}: {', '.join(view['tasks'])}" for name, view in present.items())
+    partial = "; ".join(
+        f"{name}: " + ", ".join(f"{task} ({done} of {total} runs)" for task, (done, total) in view["partial"].items())
+        for name, view in present.items()
+        if view["partial"]
+    )
     missing = [name for name, view in views.items() if view is None]
     lines.append(
         "Normalised final scores (0: the random policy, 1: the task's best controller), interquartile mean over "
         "the runs of every task with its 95% interval and, in brackets, the runs per task; the claims' "
         f"verdicts after Holm's correction within each protocol. Tasks evaluated: {covered}."
+        + (
+            f" Part-evaluated, and left out of the aggregate until their runs are all recorded: {partial}."
+            if partial
+            else ""
+        )
         + (f" Not yet evaluated: {', '.join(missing)}." if missing else "")
         + " "
         + report.episodes_text(next(iter(present.values()))["runs"])

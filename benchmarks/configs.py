@@ -175,6 +175,8 @@ SUITES: dict[str, Suite] = {
 # no tuning has seen (benchmarks.protocols).
 TUNING_EPISODES = 10_000
 HELD_OUT_EPISODES = 20_000
+# The protocols evaluate each chosen row on these training seeds (the grids and studies tune on 100 and up).
+EVALUATION_SEEDS = tuple(range(10))
 _PROTOCOL_DEFAULTS: dict[str, Any] = {"eval_seed": TUNING_EPISODES, "final_episodes": None, "point": None}
 
 

@@ -55,6 +55,7 @@ import numpy as np
 from benchmarks.atomic import write_json
 from benchmarks.configs import (
     BASELINES,
+    EVALUATION_SEEDS,
     GRID_SIZE,
     GRIDS,
     HELD_OUT_EPISODES,
@@ -75,7 +76,6 @@ HYPERPARAMS = Path(__file__).parent / "hyperparams"
 RESULTS = Path(__file__).parent / "results"
 PROTOCOLS = ("as-ran", "tuned")
 TUNING_SEEDS = (100,)
-EVALUATION_SEEDS = tuple(range(10))
 CURVE_EPISODES, FINAL_EPISODES, TUNING_EPISODE_COUNT = 20, 100, 10
 EXPLORATIONS = ("gaussian", "epsilon_greedy")
 AS_RAN_BASELINES = ("DDPG", "TD3")

@@ -4,7 +4,8 @@
 
 Statistics come from rliable (``benchmarks.statistics``); mean ± std stay beside them.
 
-- **All tasks together** (when every method has runs on every task with references): final
+- **All tasks together** (when every method has runs on every task with references; in a
+  protocol's folder, over the tasks whose evaluation is complete, naming the others): final
   scores normalised between random (0) and the task's reference controller (1); IQM, median and
   mean with 95% stratified-bootstrap intervals; performance profiles.
 - **The thesis's claims**, each a probability of improvement P(X > Y) with its interval and a
@@ -42,8 +43,8 @@ from typing import Any
 import numpy as np
 
 from benchmarks import compute as compute_axis
+from benchmarks import configs, statistics
 from benchmarks import figures as draw
-from benchmarks import statistics
 from benchmarks.atomic import write_text
 from benchmarks.configs import BASELINES, GRIDS, TASKS, TUNING_EPISODES, ConfigError, grid_kind
 from benchmarks.records import load_runs, runs_file
@@ -186,9 +187,11 @@ def task_section(
     references: dict[str, float],
     figure: str | None,
     compute: dict[str, float] | None = None,
+    progress: tuple[int, int] | None = None,
 ) -> str:
     """One task's part of the report; ``compute``: its configurations' CPU-seconds per step
-    (``benchmarks.compute``), the compute axis, or None to use the runs' own CPU-seconds."""
+    (``benchmarks.compute``), the compute axis, or None to use the runs' own CPU-seconds; ``progress``: a
+    protocol's runs recorded on the task and the runs its evaluation has (``statistics.evaluation_progress``)."""
     spec = TASKS[task]
     compute = compute or {}
     by_method: dict[str, list[dict]] = defaultdict(list)
@@ -201,6 +204,12 @@ def task_section(
     ranked = sorted(summaries, key=lambda label: -summaries[label].get("mean", -np.inf))
     steps = sorted({run["steps"] for run in runs})
     lines = [f"## {task}", "", f"Score: {spec.unit}; budget {', '.join(map(str, steps))} steps per run.", ""]
+    if progress is not None and progress[0] < progress[1]:
+        lines += [
+            f"**Part-evaluated**: {progress[0]} of the evaluation's {progress[1]} runs are recorded. The tables and "
+            "the best below are of those runs alone, and the task stays out of the aggregate until the rest are.",
+            "",
+        ]
     if references:
         lines.append("Reference controllers: " + "; ".join(f"{name} {value:.3f}" for name, value in references.items()))
         lines.append("")
@@ -441,16 +450,20 @@ def headline(
     per_task: dict[str, int],
     rows: list[dict[str, Any]],
     episodes: str,
+    coverage: str = "",
 ) -> list[str]:
     """The report's first section: each row's aggregate IQM with its interval, best first, and how many of
     each claim's comparisons hold, are reversed, are not settled or get no verdict (the sections below have
-    the definitions and each comparison)."""
+    the definitions and each comparison).
+
+    :param coverage: which tasks the aggregate is over, when not all of them (:func:`coverage_text`)
+    """
     lines = [
         "## Headline",
         "",
         "Normalised final scores (0: the random policy, 1: the task's reference controller), interquartile mean "
         "over all runs and tasks with its 95% interval; the claims' verdicts after Holm's correction. The "
-        f"sections below define each and give every comparison. {episodes}",
+        f"sections below define each and give every comparison. {coverage}{episodes}",
         "",
         "| row | runs per task | IQM [interval] |",
         "|---|---|---|",
@@ -479,20 +492,60 @@ def _runs_text(runs: dict[str, int]) -> str:
     return text
 
 
+def expected_evaluation(results: Path) -> dict[str, dict[str, int]] | None:
+    """A protocol's complete evaluation, {task: {row: runs}}: each row chosen on a task
+    (``RESULTS/chosen.json``) on every evaluation seed; None for a folder without a choice (a suite's)."""
+    path = results / "chosen.json"
+    if not path.exists():
+        return None
+    chosen = json.loads(path.read_text())
+    return {task: dict.fromkeys(rows, len(configs.EVALUATION_SEEDS)) for task, rows in chosen.items()}
+
+
+def coverage_text(
+    finals: dict[str, dict[str, list[float | None]]],
+    expected: dict[str, dict[str, int]] | None,
+    tasks: list[str],
+) -> str:
+    """The tasks of an evaluation left out of the aggregate because their runs are not all recorded, with
+    how many are (e.g. ``ThesisCartPole-v0 (31 of 160 runs)``); empty when none is."""
+    if expected is None:
+        return ""
+    progress = statistics.evaluation_progress(finals, expected)
+    partial = [
+        f"{task} ({done} of {total} runs)" for task, (done, total) in sorted(progress.items()) if task not in tasks
+    ]
+    if not partial:
+        return ""
+    return (
+        f"Over {', '.join(tasks)}, the tasks whose evaluation is complete; part-evaluated and left out until "
+        f"their runs are all recorded: {', '.join(partial)}. "
+    )
+
+
 def across_tasks(
-    runs: list[dict[str, Any]], references: dict[str, dict[str, float]], figures: Path | None
+    runs: list[dict[str, Any]],
+    references: dict[str, dict[str, float]],
+    figures: Path | None,
+    expected: dict[str, dict[str, int]] | None = None,
 ) -> list[str]:
-    """The aggregate view and the thesis's claims (empty when no label covers every task)."""
-    matrices, tasks = statistics.score_matrices(final_scores(runs), references)
+    """The aggregate view and the thesis's claims (empty when no label covers every task).
+
+    :param expected: a protocol's complete evaluation (:func:`expected_evaluation`): the aggregate is then
+        over the tasks whose evaluation is complete, and the others are named
+    """
+    finals = final_scores(runs)
+    matrices, tasks = statistics.score_matrices(finals, references, expected)
     if not matrices:
         return []
     per_task = {label: matrix.shape[0] for label, matrix in matrices.items()}
     estimates = statistics.aggregates(matrices)
     rows = claim_rows(matrices)
-    lines = headline(estimates, per_task, rows, episodes_text(runs)) + [
+    coverage = coverage_text(finals, expected, tasks)
+    lines = headline(estimates, per_task, rows, episodes_text(runs), coverage) + [
         "## All tasks together",
         "",
-        f"Final scores normalised per task between the random policy (0) and the reference controller (1: "
+        f"{coverage}Final scores normalised per task between the random policy (0) and the reference controller (1: "
         f"{_upper_references(references, tasks)}) on {', '.join(tasks)}; {_runs_text(per_task)}. The floor is "
         f"{statistics.FLOOR:g}, the random policy's score: a diverged run and a run that ends below random both "
         "count 0. IQM: the mean of "
@@ -738,7 +791,9 @@ def build_report(results: Path, figures: bool = True) -> str:
     measurements = compute_axis.read(results)
     axis = compute_axis.per_step(measurements)
     lines += [compute_paragraph(measurements, sorted(by_task), runs), ""]
-    across = across_tasks(runs, references, results if figures else None)
+    expected = expected_evaluation(results)
+    across = across_tasks(runs, references, results if figures else None, expected)
+    progress = statistics.evaluation_progress(final_scores(runs), expected or {})
     if not across:  # no headline to say it
         lines[2] += " " + episodes_text(runs)
     lines += across + choice_section(results)
@@ -747,7 +802,9 @@ def build_report(results: Path, figures: bool = True) -> str:
         if figures:
             figure = f"figures/{task}.png"
             draw.learning_curves(task, by_task[task], results / figure, axis.get(task))
-        lines.append(task_section(task, by_task[task], references.get(task, {}), figure, axis.get(task)))
+        lines.append(
+            task_section(task, by_task[task], references.get(task, {}), figure, axis.get(task), progress.get(task))
+        )
     return "\n".join(lines) + "\n"
 
 

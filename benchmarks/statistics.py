@@ -120,8 +120,28 @@ def floored(scores: list[float | None], references: dict[str, float]) -> np.ndar
     return np.array([FLOOR if s is None else max(FLOOR, normalize(s, references)) for s in scores], dtype=float)
 
 
+def evaluation_progress(
+    finals: dict[str, dict[str, list[float | None]]], expected: dict[str, dict[str, int]]
+) -> dict[str, tuple[int, int]]:
+    """How far each task of an evaluation has come: {task: (runs recorded, runs the evaluation has)}.
+
+    :param finals: as :func:`score_matrices` takes them
+    :param expected: the complete evaluation, {task: {label: runs}} (a protocol's chosen rows times its
+        evaluation seeds); a label's runs beyond its count are not counted
+    """
+    return {
+        task: (
+            sum(min(len(finals.get(label, {}).get(task, [])), runs) for label, runs in per_label.items()),
+            sum(per_label.values()),
+        )
+        for task, per_label in expected.items()
+    }
+
+
 def score_matrices(
-    finals: dict[str, dict[str, list[float | None]]], references: dict[str, dict[str, float]]
+    finals: dict[str, dict[str, list[float | None]]],
+    references: dict[str, dict[str, float]],
+    expected: dict[str, dict[str, int]] | None = None,
 ) -> tuple[dict[str, np.ndarray], list[str]]:
     """Normalised final scores as rliable takes them: {label: runs x tasks}.
 
@@ -133,6 +153,10 @@ def score_matrices(
     rliable resamples each label, and each side of a probability of improvement, on its own; a
     10-seed row is not cut to a 3-seed row's length.
 
+    With ``expected`` (a protocol's complete evaluation, as :func:`evaluation_progress` takes it), only the
+    tasks whose evaluation is complete enter: a task part-way through its runs is left out whole, rather
+    than leaving out every label it has no runs of yet.
+
     :return: the matrices (a label's runs per task: its matrix's rows) and the tasks (columns)
     """
 
@@ -141,6 +165,9 @@ def score_matrices(
         return "random" in known and reference_score(known) not in (None, known["random"])
 
     tasks = sorted({task for per_task in finals.values() for task in per_task if normalisable(task)})
+    if expected is not None:
+        progress = evaluation_progress(finals, expected)
+        tasks = [task for task in tasks if task in progress and progress[task][0] == progress[task][1]]
     labels = [label for label, per_task in finals.items() if tasks and all(task in per_task for task in tasks)]
     runs = {label: min(len(finals[label][task]) for task in tasks) for label in labels}
     matrices = {}

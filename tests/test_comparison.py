@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from benchmarks import comparison, records, statistics
+from benchmarks import comparison, records, report, statistics
 
 TASK = "ThesisCartPole-v0"
 REFERENCES = {TASK: {"random": 0.0, "linear (LQR)": 1000.0}}
@@ -100,3 +100,30 @@ def test_a_protocol_not_yet_evaluated_is_named_and_its_column_left_empty(tmp_pat
     empty = comparison.build(comparison.views_of(tmp_path / "nothing"))
     assert "No protocol has evaluation runs yet" in empty
     assert np.isfinite(comparison.protocol_view(tmp_path / "as-ran")["estimates"]["CAI gaussian thesis"]["iqm"][0])
+
+
+def test_a_part_evaluated_task_is_named_and_left_out_of_the_aggregate_not_the_rows_it_lacks(tmp_path):
+    folder = tmp_path / "as-ran"
+    protocol(folder, {"CAI gaussian thesis": (700.0, [[100, 700.0]], 0.01), "TD3": (800.0, [[100, 800.0]], 0.1)})
+    # Both rows chosen on a second task; only CAI's first three seeds of it are recorded.
+    other = "ThesisTracking-v0"
+    for seed in range(3):
+        records.save_run(folder, {**evaluated("CAI gaussian thesis", seed, -1.0, [[100, -1.0]], 0.01), "task": other,
+                                  "run_id": f"{other}/CAI__seed{seed}"})  # fmt: skip
+    references = {**REFERENCES, other: {"random": -5.0, "planned pursuit": 0.0}}
+    (folder / "references.json").write_text(json.dumps(references))
+    entry = {"trial": 0, "values": {}, "tuning_score": 0.0, "trials": 8}
+    rows = {"CAI gaussian thesis": entry, "TD3": entry}
+    (folder / "chosen.json").write_text(json.dumps({TASK: rows, other: rows}))
+    view = comparison.protocol_view(folder)
+    assert view["tasks"] == [TASK] and set(view["estimates"]) == {"CAI gaussian thesis", "TD3"}
+    assert view["partial"] == {other: (3, 20)}
+    text = comparison.build(comparison.views_of(tmp_path))
+    assert f"left out of the aggregate until their runs are all recorded: as-ran: {other} (3 of 20 runs)." in text
+    assert "| TD3 | 0.805 [" in text  # 800..809: seeds 2-7
+    # The protocol's own report says the same in its headline.
+    headline = report.build_report(folder, figures=False).split("## Headline")[1].split("## ")[0]
+    assert f"Over {TASK}, the tasks whose evaluation is complete; part-evaluated" in headline
+    assert f"recorded: {other} (3 of 20 runs)." in headline and "| TD3 | 10 | 0.805 [" in headline
+    tracking = report.build_report(folder, figures=False).split(f"\n## {other}\n")[1]
+    assert "**Part-evaluated**: 3 of the evaluation's 20 runs are recorded." in tracking

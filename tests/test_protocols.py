@@ -7,7 +7,7 @@ import shutil
 import pytest
 from torch import nn
 
-from benchmarks import protocols, report
+from benchmarks import configs, protocols, report
 from benchmarks.configs import HELD_OUT_EPISODES, THESIS_METHODS, TUNING_EPISODES
 from benchmarks.records import load_runs, save_run
 from tests.helpers import FakeModel
@@ -107,6 +107,7 @@ def test_a_protocol_end_to_end_on_a_tiny_budget(tmp_path, monkeypatch):
     monkeypatch.setattr(protocols, "GRIDS", {**protocols.GRIDS, "actor and critic": {"learning_rate": [0.01, 0.1]}})
     monkeypatch.setattr(protocols, "GRID_SIZE", 2)
     monkeypatch.setattr(protocols, "EVALUATION_SEEDS", (0,))
+    monkeypatch.setattr(configs, "EVALUATION_SEEDS", (0,))  # what the report expects
     monkeypatch.setattr(protocols, "EXPLORATIONS", ("gaussian",))
     results = tmp_path / "results"
     protocols.main(["as-ran", "--tasks", TASK, "--methods", "CAI", "--results", str(results), "--jobs", "1"])
@@ -254,6 +255,7 @@ def test_the_tuned_protocol_end_to_end_on_a_tiny_budget(tmp_path, monkeypatch):
     monkeypatch.setattr(protocols, "TUNED_TRIALS", 1)
     monkeypatch.setattr(protocols, "TUNED_STARTUP_TRIALS", 1)
     monkeypatch.setattr(protocols, "EVALUATION_SEEDS", (0,))
+    monkeypatch.setattr(configs, "EVALUATION_SEEDS", (0,))  # what the report expects
     monkeypatch.setattr(protocols, "EXPLORATIONS", ("epsilon_greedy",))
     monkeypatch.chdir(tmp_path)
     results = tmp_path / "results"

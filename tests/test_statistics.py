@@ -46,6 +46,29 @@ def test_score_matrices_count_diverged_and_collapsed_runs_as_random_and_keep_onl
     assert report._runs_text(runs) == "3 runs per task and method (the first seeds), except 2 for WF"
 
 
+def test_score_matrices_of_an_evaluation_leave_out_a_part_evaluated_task_not_the_rows_it_lacks():
+    # Both rows are chosen on both tasks, on 3 seeds each; the tracking runs are all recorded, the cart pole's
+    # are part-way (CAI 3 of 3, WF 1 of 3).
+    finals = {
+        "CAI": {"ThesisCartPole-v0": [1000.0, 500.0, 0.0], "ThesisTracking-v0": [-1.0, -3.0, -2.0, -4.0]},
+        "WF": {"ThesisCartPole-v0": [250.0], "ThesisTracking-v0": [-5.0, -4.0, -3.0]},
+    }
+    expected = {task: {"CAI": 3, "WF": 3} for task in ("ThesisCartPole-v0", "ThesisTracking-v0")}
+    # CAI's fourth tracking run is beyond the evaluation's count: not counted.
+    assert statistics.evaluation_progress(finals, expected) == {
+        "ThesisCartPole-v0": (4, 6),
+        "ThesisTracking-v0": (6, 6),
+    }
+    matrices, tasks = statistics.score_matrices(finals, REFERENCES, expected)
+    assert tasks == ["ThesisTracking-v0"] and set(matrices) == {"CAI", "WF"}
+    np.testing.assert_allclose(matrices["WF"][:, 0], [0.0, 0.25, 0.5])
+    # Without the evaluation's count, the same scores keep every task and only the rows on all of them.
+    assert statistics.score_matrices(finals, REFERENCES)[1] == ["ThesisCartPole-v0", "ThesisTracking-v0"]
+    # Once the cart pole's runs are all recorded it enters.
+    finals["WF"]["ThesisCartPole-v0"] += [0.0, None]
+    assert statistics.score_matrices(finals, REFERENCES, expected)[1] == ["ThesisCartPole-v0", "ThesisTracking-v0"]
+
+
 def test_aggregate_iqm_trims_a_quarter_at_each_end():
     scores = np.array([[0.0], [1.0], [2.0], [3.0], [4.0], [5.0], [6.0], [100.0]])  # 8 runs, 1 task
     estimates = statistics.aggregates({"x": scores})["x"]
