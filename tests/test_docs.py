@@ -44,6 +44,7 @@ GENERATED = [
 def test_the_readme_and_the_method_pages_have_generated_tables():
     ids = {table.id.split("/", 1)[1] for table in GENERATED}
     assert "README.md: python -m benchmarks.report benchmarks/results/thesis --section Headline" in ids
+    assert "README.md: python -m benchmarks.comparison --section Headline" in ids  # the fair benchmark's
     assert "learning-targets.md: python -m experiments.targets --matrix" in ids
     pages = {i.split(":")[0] for i in ids}
     assert pages >= {"README.md", "cai.md", "adhdp.md", "wire_fitting.md", "benchmarks.md", "learning-targets.md"}
