@@ -411,13 +411,25 @@ def _seconds(runs: list[dict[str, Any]], episodes: int) -> float | None:
     return float(np.median([run["train_seconds"] for run in timed]) + episodes * np.median(per_episode or [0.0]))
 
 
+def _median_probe(runs: list[dict[str, Any]]) -> float | None:
+    probes = [run["probe_cpu_seconds"][0] for run in runs if run.get("probe_cpu_seconds")]
+    return float(np.median(probes)) if probes else None
+
+
 def _seconds_to_go(
-    lab: str, count: int, done: list[dict], protocol_runs: list[dict], suite: list[dict], episodes: int
+    lab: str,
+    count: int,
+    done: list[dict],
+    protocol_runs: list[dict],
+    suite: list[dict],
+    episodes: int,
+    suite_scale: float = 1.0,
 ) -> float:
     """The estimated seconds of row ``lab``'s runs not yet recorded in one task and stage (``count`` planned,
     ``done`` the stage's recorded runs of the task), from the first of these with a finished run: the row's
     runs of the stage; its runs of the other stage (``protocol_runs``, the task's); the ``suite``'s of the
-    row; the stage's of any row; the task's."""
+    row, times ``suite_scale`` (how much slower the protocol's machine is than the suite's); the stage's of
+    any row; the task's."""
     mine = [run for run in done if run["label"] == lab]
     left = count - len(mine)
     if left <= 0:
@@ -429,8 +441,11 @@ def _seconds_to_go(
         done,
         protocol_runs,
     )
-    like = next((runs for runs in candidates if any(not run["failed"] for run in runs)), [])
-    return left * (_seconds([run for run in like if not run["failed"]], episodes) or 0.0)
+    index, like = next(
+        ((index, runs) for index, runs in enumerate(candidates) if any(not run["failed"] for run in runs)), (0, [])
+    )
+    scale = suite_scale if index == 2 else 1.0
+    return left * scale * (_seconds([run for run in like if not run["failed"]], episodes) or 0.0)
 
 
 def _trial_records(tasks: tuple[str, ...], methods: tuple[str, ...]) -> list[dict[str, Any]]:
@@ -465,6 +480,8 @@ def cost_table(
         first, per_row = "grid", GRID_SIZE * len(TUNING_SEEDS)
         recorded = {first: load_runs(results / "grid"), "evaluation": load_runs(results)}
     suite = load_runs(reference) if runs_file(reference).exists() else []
+    here, there = _median_probe([run for runs in recorded.values() for run in runs]), _median_probe(suite)
+    suite_scale = here / there if here and there else 1.0
     points = CURVE_EPISODES * 9 + FINAL_EPISODES  # nine curve points, then the final one
     lines = [
         "| task | stage | runs planned | recorded | core-hours spent | speed probe (s) | core-hours to go (estimate) |",
@@ -482,7 +499,8 @@ def cost_table(
             protocol_runs = [run for runs in recorded.values() for run in runs if run["task"] == task]
             task_suite = [run for run in suite if run["task"] == task]
             to_go = sum(
-                _seconds_to_go(lab, count, done, protocol_runs, task_suite, episodes) for lab, count in planned.items()
+                _seconds_to_go(lab, count, done, protocol_runs, task_suite, episodes, suite_scale)
+                for lab, count in planned.items()
             )
             totals[0] += spent
             totals[1] += to_go
@@ -491,9 +509,14 @@ def cost_table(
     lines.append(f"| all | | | | {totals[0] / 3600:.1f} | | {totals[1] / 3600:.1f} |")
     lines += [
         "",
-        f"Speed probe: the median of the runs' `speed_probe` before training (seconds; larger is slower); the "
-        f"reference folder's runs, from which rows not yet recorded are estimated, had {_probe(suite)}. An "
-        "estimate made from runs of a faster machine is low by the ratio of the probes.",
+        "Speed probe: the median of the runs' `speed_probe` before training (seconds; larger is slower). A row "
+        "with no run of its own on the task is estimated from the reference folder's runs of it, whose probe "
+        f"was {_probe(suite)}"
+        + (
+            f", times the ratio of the protocol's runs' probe to theirs ({here:.3f} / {there:.3f} = {suite_scale:.2f})."
+            if here and there
+            else "."
+        ),
     ]
     return lines
 

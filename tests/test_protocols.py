@@ -161,6 +161,23 @@ def test_the_cost_table_counts_runs_and_estimates_the_rest_from_the_recorded_one
     assert lines[-3].startswith("| all |")
 
 
+def test_a_row_estimated_from_the_reference_suite_is_scaled_by_the_machines_speed(tmp_path):
+    """The suite's CAI ε-greedy runs took 100 s at a probe of 0.05 s; the protocol's runs so far were made at
+    0.1 s, a machine twice as slow, so the row's eight grid runs are estimated at 200 s each."""
+    run = {"task": TASK, "failed": None, "train_seconds": 90.0, "curve": [[100000, -1.0, 80.0]],
+           "final_scores": [-1.0] * 10}  # fmt: skip
+    for seed in range(3):
+        save_run(tmp_path / "suite", {**run, "run_id": f"s{seed}", "label": "CAI epsilon_greedy thesis",
+                                      "seconds": 100.0, "probe_cpu_seconds": [0.05, 0.05]})  # fmt: skip
+    (spec,) = [s for s in protocols.grid_specs("as-ran", TASK, ("CAI",)) if s.exploration == "gaussian"][:1]
+    save_run(tmp_path / "protocol" / "grid", {**run, "run_id": spec.run_id, "label": spec.label, "seconds": 50.0,
+                                              "probe_cpu_seconds": [0.1, 0.1]})  # fmt: skip
+    lines = protocols.cost_table("as-ran", (TASK,), ("CAI",), tmp_path / "protocol", tmp_path / "suite")
+    # grid to go: CAI gaussian 7 x 50 s from its own run; CAI ε-greedy 8 x 100 s x 2 from the suite's
+    assert lines[2].split(" | ")[-1] == f"{(7 * 50 + 8 * 200) / 3600:.1f} |"
+    assert "(0.100 / 0.050 = 2.00)" in lines[-1]
+
+
 # ---- the equal-budget protocol -------------------------------------------------------------
 
 
