@@ -27,7 +27,7 @@ smoke: $(STAMP)
 test: $(STAMP)
 	$(VENV)/bin/lint-imports
 	$(VENV)/bin/mkdocs build --strict --site-dir $$(mktemp -d)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q --durations=15
 	$(VENV)/bin/ruff check .
 
 # Every extra installs what its commands import: the wheel into a fresh venv per extra (.ci/install_check.py).
