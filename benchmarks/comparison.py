@@ -31,7 +31,7 @@ from benchmarks import compute as compute_axis
 from benchmarks import figures as draw
 from benchmarks import report, statistics
 from benchmarks.atomic import write_text
-from benchmarks.configs import ConfigError
+from benchmarks.configs import THESIS_TASKS, ConfigError
 from benchmarks.records import load_runs
 
 RESULTS = Path(__file__).parent / "results"
@@ -43,8 +43,9 @@ VERDICTS = ("holds", "reversed", "not settled", "no verdict")
 def protocol_view(results: Path) -> dict[str, Any] | None:
     """One protocol's evaluation, as the comparison reads it: its runs, references, normalised score
     matrices (``statistics.score_matrices``), aggregates and claims, over the tasks whose evaluation is
-    complete; ``partial`` holds the others' runs recorded and planned. None before any evaluation run with
-    references is recorded."""
+    complete; ``partial`` holds the part-evaluated tasks' runs recorded and planned, ``pending`` the protocol's
+    tasks (``configs.THESIS_TASKS``) with no row chosen yet. None before any evaluation run with references is
+    recorded."""
     runs = [run for run in load_runs(results) if run.get("eval_seed") is not None]
     path = results / "references.json"
     if not runs or not path.exists():
@@ -62,6 +63,7 @@ def protocol_view(results: Path) -> dict[str, Any] | None:
         "references": references,
         "tasks": tasks,
         "partial": {task: count for task, count in sorted(progress.items()) if task not in tasks},
+        "pending": [task for task in THESIS_TASKS if task not in tasks and task not in progress],
         "matrices": matrices,
         "per_task": {label: matrix.shape[0] for label, matrix in matrices.items()},
         "estimates": statistics.aggregates(matrices),
@@ -89,7 +91,8 @@ def headline(views: dict[str, dict[str, Any] | None]) -> list[str]:
         for name, view in present.items()
         if view["partial"]
     )
-    missing = [name for name, view in views.items() if view is None]
+    missing = [f"{name}: {', '.join(view['pending'])}" for name, view in present.items() if view["pending"]]
+    missing += [f"{name}: every task" for name, view in views.items() if view is None]
     lines.append(
         "Normalised final scores (0: the random policy, 1: the task's best controller), interquartile mean over "
         "the runs of every task with its 95% interval and, in brackets, the runs per task; the claims' "
@@ -99,7 +102,7 @@ def headline(views: dict[str, dict[str, Any] | None]) -> list[str]:
             if partial
             else ""
         )
-        + (f" Not yet evaluated: {', '.join(missing)}." if missing else "")
+        + (f" Not yet evaluated: {'; '.join(missing)}." if missing else "")
         + " "
         + report.episodes_text(next(iter(present.values()))["runs"])
     )

@@ -94,7 +94,8 @@ def test_a_protocol_not_yet_evaluated_is_named_and_its_column_left_empty(tmp_pat
     protocol(tmp_path / "as-ran", {"CAI gaussian thesis": (700.0, [[100, 700.0]], 0.01)})
     (tmp_path / "tuned").mkdir()
     text = comparison.build(comparison.views_of(tmp_path))
-    assert "Not yet evaluated: tuned." in text
+    # A protocol with no evaluation run, and the tasks of one that has none there, are named.
+    assert "Not yet evaluated: as-ran: ThesisTracking-v0, ThesisTrackingObstacle-v0; tuned: every task." in text
     assert "| CAI gaussian thesis | 0.705 [" in text
     assert "No protocol has evaluated TD3 beside a thesis-mode row yet." in text
     empty = comparison.build(comparison.views_of(tmp_path / "nothing"))
@@ -120,6 +121,7 @@ def test_a_part_evaluated_task_is_named_and_left_out_of_the_aggregate_not_the_ro
     assert view["partial"] == {other: (3, 20)}
     text = comparison.build(comparison.views_of(tmp_path))
     assert f"left out of the aggregate until their runs are all recorded: as-ran: {other} (3 of 20 runs)." in text
+    assert "Not yet evaluated: as-ran: ThesisTrackingObstacle-v0; tuned: every task." in text  # no row chosen there
     assert "| TD3 | 0.805 [" in text  # 800..809: seeds 2-7
     # The protocol's own report says the same in its headline.
     headline = report.build_report(folder, figures=False).split("## Headline")[1].split("## ")[0]
