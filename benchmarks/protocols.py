@@ -26,7 +26,9 @@ the cart pole), greedy and detour pursuit as named rows.
 for every row (``study_command``: ``TUNED_TRIALS`` trials, no pruning, nothing queued, the task's full
 budget a trial, tuning seed 100 and the zoo's evaluation episodes), journals in
 ``benchmarks/studies/tuned/``; the best trial's values (``RESULTS/chosen.json``) are then evaluated as
-above. Its stages are ``study``, ``choose`` and ``evaluate``.
+above. Its stages are ``study``, ``choose`` and ``evaluate``. Stopped in its studies by Ctrl-C or SIGTERM,
+it marks the trials it was running failed and packs the journals, so that ``benchmarks/studies/tuned/*.log.gz``
+can be committed as they are; started again, it goes on from them.
 
 Runs are the harness's (``benchmarks.harness.run_grid``): one process each, resumable, recorded in
 ``RESULTS/grid/runs.jsonl`` (the grid) and ``RESULTS/runs.jsonl`` (the evaluation). The tasks are
@@ -42,11 +44,15 @@ machine, once every row of the task is chosen.
 """
 
 import argparse
+import contextlib
 import itertools
 import json
 import os
+import signal
 import subprocess
 import sys
+import threading
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -263,10 +269,17 @@ def best_values(
 def run_studies(task: str, methods: tuple[str, ...], jobs: int | None, logs: Path) -> None:
     """Every row's study on ``task`` brought to ``TUNED_TRIALS`` counted trials, ``jobs`` studies at once (each
     one process, one trial at a time). A study stopped part-way goes on from its journal: the trial it left
-    running is marked failed and does not count."""
+    running is marked failed and does not count.
+
+    Stopped by SIGTERM or Ctrl-C, it stops its studies' processes, marks the trials they were running failed
+    and packs every journal it touched, so the ``.log.gz`` files are ready to commit as they are."""
     from concurrent.futures import ThreadPoolExecutor
 
     from benchmarks.tune import fail_stale_trials, pack
+
+    children: list[subprocess.Popen] = []
+    stopping = threading.Event()
+    lock = threading.Lock()
 
     def one(row: tuple[str, str | None, str | None]) -> str:
         path = study_journal(row, task)
@@ -274,11 +287,16 @@ def run_studies(task: str, methods: tuple[str, ...], jobs: int | None, logs: Pat
         _load_study(row, task)  # unpacks the journal
         fail_stale_trials(path)
         with path.with_suffix(".out").open("a") as log:
-            result = subprocess.run(study_command(row, task, logs), stdout=log, stderr=log)
+            with lock:
+                if stopping.is_set():
+                    return f"{study_name(row, task)}: not started (stopping)"
+                child = subprocess.Popen(study_command(row, task, logs), stdout=log, stderr=log)
+                children.append(child)
+            returncode = child.wait()
         pack(path)
         study = _load_study(row, task)
         counted = len(counted_trials(study)) if study is not None else 0
-        return f"{study_name(row, task)}: exit {result.returncode}, {counted}/{TUNED_TRIALS} trials"
+        return f"{study_name(row, task)}: exit {returncode}, {counted}/{TUNED_TRIALS} trials"
 
     todo = []
     for row in rows(methods):
@@ -286,9 +304,37 @@ def run_studies(task: str, methods: tuple[str, ...], jobs: int | None, logs: Pat
         if study is None or len(counted_trials(study)) < TUNED_TRIALS:
             todo.append(row)
     print(f"{task}: {len(todo)} studies to run", flush=True)
-    with ThreadPoolExecutor(max_workers=jobs or os.cpu_count() or 1) as pool:
-        for line in pool.map(one, todo):
-            print(line, flush=True)
+    with _stop_on_sigterm(), ThreadPoolExecutor(max_workers=jobs or os.cpu_count() or 1) as pool:
+        try:
+            for line in pool.map(one, todo):
+                print(line, flush=True)
+        except BaseException:  # SIGTERM (as SystemExit) or Ctrl-C: the journals are left ready to commit
+            with lock:
+                stopping.set()
+                for child in children:
+                    child.terminate()
+            pool.shutdown(wait=True, cancel_futures=True)
+            for row in todo:
+                path = study_journal(row, task)
+                stale = fail_stale_trials(path)
+                pack(path)
+                if stale:
+                    print(f"{study_name(row, task)}: stopped, {stale} running trial(s) marked failed", flush=True)
+            raise
+
+
+@contextlib.contextmanager
+def _stop_on_sigterm() -> Iterator[None]:
+    """SIGTERM raises ``SystemExit`` in the main thread while inside (so that cleanup code runs), as Ctrl-C
+    raises ``KeyboardInterrupt``; outside the main thread it does nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, lambda number, frame: sys.exit(128 + number))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def choose_tuned(task: str, methods: tuple[str, ...], results: Path) -> dict[str, Any]:

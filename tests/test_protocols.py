@@ -2,7 +2,13 @@
 evaluation on seeds 0-9 and held-out episodes."""
 
 import json
+import os
 import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import pytest
 from torch import nn
@@ -295,6 +301,67 @@ def test_the_tuned_protocol_end_to_end_on_a_tiny_budget(tmp_path, monkeypatch):
     assert model.exploration == "epsilon_greedy"
     assert model.exploration_final_eps == pytest.approx(trial.params["exploration_final_eps"])
     assert model.gamma == pytest.approx(1 - trial.params["one_minus_gamma"])
+
+
+_HANGING_STUDY = """
+import os, sys, time
+from pathlib import Path
+import optuna
+path, name, ready = sys.argv[1:]
+storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(path))
+optuna.create_study(storage=storage, study_name=name, direction="maximize", load_if_exists=True).ask()
+Path(ready).write_text(str(os.getpid()))
+time.sleep(300)
+"""
+
+_DRIVER = """
+import sys
+from pathlib import Path
+from benchmarks import protocols
+studies, study, ready = sys.argv[1:]
+protocols.STUDIES = Path(studies)
+protocols.rows = lambda methods: [("CAI", "gaussian", "thesis")]
+protocols.study_command = lambda row, task, logs: [
+    sys.executable, study, str(protocols.study_journal(row, task)), protocols.study_name(row, task), ready
+]
+protocols.run_studies("ThesisTracking-v0", ("CAI",), 1, Path("logs"))
+"""
+
+
+def test_a_study_stopped_by_sigterm_leaves_its_journal_packed_with_its_running_trial_failed(tmp_path):
+    """SIGTERM to the protocol while a study runs a trial: the study's process is stopped, the trial it was
+    running is marked failed, and the journal's gzipped copy holds that, ready to commit."""
+    import optuna
+
+    from benchmarks.tune import unpack
+
+    (tmp_path / "study.py").write_text(_HANGING_STUDY)
+    (tmp_path / "driver.py").write_text(_DRIVER)
+    ready = tmp_path / "ready"
+    root = str(Path(protocols.__file__).parents[1])
+    env = {**os.environ, "PYTHONPATH": root}
+    driver = subprocess.Popen(
+        [sys.executable, str(tmp_path / "driver.py"), str(tmp_path / "studies"), str(tmp_path / "study.py"),
+         str(ready)], cwd=tmp_path, env=env,
+    )  # fmt: skip
+    deadline = time.monotonic() + 120
+    while not ready.exists() and driver.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert ready.exists(), "the study never started its trial"
+    study_pid = int(ready.read_text())
+    driver.send_signal(signal.SIGTERM)  # to the protocol alone, not to its study
+    assert driver.wait(timeout=60) == 128 + signal.SIGTERM
+    with pytest.raises(ProcessLookupError):  # the study's process went with it
+        for _ in range(50):
+            os.kill(study_pid, 0)
+            time.sleep(0.1)
+    path = tmp_path / "studies" / protocols.study_journal(("CAI", "gaussian", "thesis"), TASK).name
+    path.unlink()  # only the packed copy is what a commit keeps
+    unpack(path)
+    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    (summary,) = optuna.get_all_study_summaries(storage)
+    trials = optuna.load_study(study_name=summary.study_name, storage=storage).trials
+    assert [trial.state.name for trial in trials] == ["FAIL"]
 
 
 def test_the_report_shows_each_rows_choice_and_a_choice_on_the_grids_edge(tmp_path):
