@@ -197,7 +197,8 @@ def study_command(row: tuple[str, str | None, str | None], task: str, logs: Path
     ``TUNED_STARTUP_TRIALS`` random ones, no pruning and no queued trial, each trial the task's full budget
     scored at its end on ``TUNING_EPISODE_COUNT`` episodes of the zoo's evaluation env. The zoo seeds its
     generators once from tuning seed 100 (its trials are not seeded one by one), so the trials' episodes
-    come from there, never from the held-out episodes' seeds."""
+    come from there, never from the held-out episodes' seeds; a study continued after a stop has its sampler
+    seeded from 100 and its trial count (``python -m sb3_contcontrol.zoo``), so it draws no point twice."""
     method, exploration, _ = row
     path = protocol_file("tuned", method)
     steps = int(load_yaml(path)[task]["n_timesteps"])

@@ -442,6 +442,28 @@ def test_a_trial_that_diverges_is_pruned_and_the_study_goes_on(in_tmp, monkeypat
     assert [trial.state.name for trial in study.trials] == ["PRUNED", "COMPLETE"]
 
 
+def test_a_study_continued_in_a_new_run_draws_new_points(in_tmp):
+    """The zoo seeds a study's sampler from --seed: started again on its journal, a study among its random start
+    trials would draw its first points again. Continued, its sampler is seeded from the seed and the trial
+    count; a new study keeps the seed as given."""
+    from sb3_contcontrol.zoo.__main__ import continued_seed, trials_so_far
+
+    storage = in_tmp / "study.log"
+    assert trials_so_far(str(storage), "continued") == 0 and continued_seed(100, 0) == 100
+    for _ in range(2):  # two runs of one trial each, as a study stopped and started again
+        zoo("train", "--algo", "wf", "--env", "ThesisTracking-v0", "-optimize", "--n-trials", 1, "-n", 100,
+            "--n-evaluations", 1, "--eval-episodes", 1, "--seed", 100, "--storage", storage,
+            "--study-name", "continued", "--no-optim-plots")  # fmt: skip
+    study = optuna.load_study(
+        study_name="continued",
+        storage=optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(storage))),
+    )
+    first, second = study.trials
+    assert trials_so_far(str(storage), "continued") == 2
+    assert first.params.keys() == second.params.keys() and first.params != second.params
+    assert continued_seed(100, 1) != 100 and continued_seed(100, 1) != continued_seed(100, 2)
+
+
 def test_a_study_keeps_the_files_policy_kwargs_that_its_space_does_not_search(in_tmp):
     """ADHDP's space searches the hidden layers and units, not the actor's output: a file's linear output
     stays in every trial and in a model trained from a trial, while the sampled layers replace the file's."""

@@ -13,13 +13,19 @@ Every option of the zoo's scripts works as documented by rl-zoo3. This front add
   otherwise, instead of the zoo's ``rl-trained-agents/`` and the Hugging Face hub;
 - ``train`` and ``enjoy`` give torch one thread on the CPU unless ``--num-threads`` is passed (the
   zoo leaves torch's default, one thread per core, which for these small networks is slower, and
-  much slower when several runs share the cores), as the benchmark harness does.
+  much slower when several runs share the cores), as the benchmark harness does;
+- ``-optimize`` on a study that already has trials in ``--storage`` seeds its sampler from ``--seed``
+  and the study's trial count, so that a study continued in a new process draws new points (the zoo
+  seeds it from ``--seed`` alone, and a study stopped among its random start trials would draw its
+  first points again).
 """
 
 import argparse
 import runpy
 import sys
+from pathlib import Path
 
+import numpy as np
 from rl_zoo3.utils import ALGOS, StoreDict
 
 from sb3_contcontrol.zoo import ALGORITHMS, THESIS_ALGOS, ConfigError, build_model, register
@@ -89,6 +95,15 @@ def _without(argv: list[str], flags: tuple[str, ...], values: str = "one") -> li
     return kept
 
 
+def _storage(storage: str) -> object:
+    """The storage ``--storage`` names, as the zoo opens it: a ``.log`` file is a journal, anything else a URL."""
+    import optuna
+
+    if storage.endswith(".log"):
+        return optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(storage))
+    return storage
+
+
 def trial_hyperparams(
     storage: str, study_name: str, trial_id: str, algo: str, policy_kwargs: dict | None = None
 ) -> dict:
@@ -97,10 +112,8 @@ def trial_hyperparams(
     import optuna
     from rl_zoo3.hyperparams_opt import HYPERPARAMS_CONVERTER
 
-    if storage.endswith(".log"):
-        storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(storage))
     try:
-        study = optuna.load_study(study_name=study_name, storage=storage)
+        study = optuna.load_study(study_name=study_name, storage=_storage(storage))
         trial = study.best_trial if trial_id == "best" else study.trials[int(trial_id)]
     except (KeyError, ValueError, IndexError) as error:
         raise ConfigError(f"--trial-id {trial_id!r} of study {study_name!r}: {error}") from error
@@ -110,6 +123,46 @@ def trial_hyperparams(
     if isinstance(hyperparams.get("policy_kwargs"), dict):  # as text, which the zoo's -params evaluates
         hyperparams["policy_kwargs"] = policy_kwargs_text(hyperparams["policy_kwargs"])
     return hyperparams
+
+
+def trials_so_far(storage: str | None, study_name: str | None) -> int:
+    """How many trials, of any state, the study ``study_name`` has in ``storage`` (a ``.log`` journal, as the
+    zoo reads it, or a database URL); 0 when there is no such study yet."""
+    import optuna
+
+    if storage is None or study_name is None or (storage.endswith(".log") and not Path(storage).exists()):
+        return 0
+    try:
+        study = optuna.load_study(study_name=study_name, storage=_storage(storage))
+    except KeyError:
+        return 0
+    return len(study.get_trials(deepcopy=False))
+
+
+def continued_seed(seed: int, trials: int) -> int:
+    """The sampler's seed for a study with ``trials`` trials already: ``seed`` itself for a new study, else one
+    drawn from both (a 32-bit integer, as the zoo's seeds are)."""
+    return seed if trials == 0 else int(np.random.SeedSequence([seed, trials]).generate_state(1)[0])
+
+
+def _continue_studies() -> None:
+    """Make the zoo seed a continued study's sampler with :func:`continued_seed`."""
+    from rl_zoo3.exp_manager import ExperimentManager
+
+    create = ExperimentManager._create_sampler
+    if getattr(create, "continues_studies", False):
+        return
+
+    def create_sampler(self: ExperimentManager, sampler_method: str) -> object:
+        seed = self.seed
+        self.seed = continued_seed(seed, trials_so_far(self.storage, self.study_name))
+        try:
+            return create(self, sampler_method)
+        finally:
+            self.seed = seed
+
+    create_sampler.continues_studies = True  # type: ignore[attr-defined]
+    ExperimentManager._create_sampler = create_sampler
 
 
 def train(argv: list[str]) -> None:
@@ -160,6 +213,7 @@ def train(argv: list[str]) -> None:
                 _fail(str(error))
     from rl_zoo3.train import train as zoo_train
 
+    _continue_studies()
     sys.argv = ["python -m sb3_contcontrol.zoo train", *one_thread_on_cpu(zoo_argv)]
     zoo_train()
 
