@@ -44,15 +44,10 @@ machine, once every row of the task is chosen.
 """
 
 import argparse
-import contextlib
 import itertools
 import json
 import os
-import signal
-import subprocess
 import sys
-import threading
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -220,15 +215,14 @@ def _load_study(row: tuple[str, str | None, str | None], task: str) -> Any:
     """The row's study on ``task``, or None when it has not begun."""
     import optuna
 
-    from benchmarks.tune import unpack
+    from benchmarks.tune import journal_storage, unpack
 
     path = study_journal(row, task)
     unpack(path)
     if not path.exists():
         return None
-    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
     try:
-        return optuna.load_study(study_name=study_name(row, task), storage=storage)
+        return optuna.load_study(study_name=study_name(row, task), storage=journal_storage(path))
     except KeyError:
         return None
 
@@ -273,31 +267,30 @@ def run_studies(task: str, methods: tuple[str, ...], jobs: int | None, logs: Pat
     running is marked failed and does not count.
 
     Stopped by SIGTERM or Ctrl-C, it stops its studies' processes, marks the trials they were running failed
-    and packs every journal it touched, so the ``.log.gz`` files are ready to commit as they are."""
-    from concurrent.futures import ThreadPoolExecutor
+    and packs every journal it touched, so the ``.log.gz`` files are ready to commit as they are
+    (:func:`benchmarks.tune.run_processes`)."""
+    from benchmarks.tune import Start, fail_stale_trials, pack, run_processes
 
-    from benchmarks.tune import fail_stale_trials, pack
-
-    children: list[subprocess.Popen] = []
-    stopping = threading.Event()
-    lock = threading.Lock()
-
-    def one(row: tuple[str, str | None, str | None]) -> str:
+    def one(row: tuple[str, str | None, str | None], start: Start) -> str:
         path = study_journal(row, task)
         path.parent.mkdir(parents=True, exist_ok=True)
         _load_study(row, task)  # unpacks the journal
         fail_stale_trials(path)
         with path.with_suffix(".out").open("a") as log:
-            with lock:
-                if stopping.is_set():
-                    return f"{study_name(row, task)}: not started (stopping)"
-                child = subprocess.Popen(study_command(row, task, logs), stdout=log, stderr=log)
-                children.append(child)
-            returncode = child.wait()
+            returncode = start(study_command(row, task, logs), log)
+        if returncode is None:
+            return f"{study_name(row, task)}: not started (stopping)"
         pack(path)
         study = _load_study(row, task)
         counted = len(counted_trials(study)) if study is not None else 0
         return f"{study_name(row, task)}: exit {returncode}, {counted}/{TUNED_TRIALS} trials"
+
+    def stopped(row: tuple[str, str | None, str | None]) -> None:
+        path = study_journal(row, task)
+        stale = fail_stale_trials(path)
+        pack(path)
+        if stale:
+            print(f"{study_name(row, task)}: stopped, {stale} running trial(s) marked failed", flush=True)
 
     todo = []
     for row in rows(methods):
@@ -305,37 +298,7 @@ def run_studies(task: str, methods: tuple[str, ...], jobs: int | None, logs: Pat
         if study is None or len(counted_trials(study)) < TUNED_TRIALS:
             todo.append(row)
     print(f"{task}: {len(todo)} studies to run", flush=True)
-    with _stop_on_sigterm(), ThreadPoolExecutor(max_workers=jobs or os.cpu_count() or 1) as pool:
-        try:
-            for line in pool.map(one, todo):
-                print(line, flush=True)
-        except BaseException:  # SIGTERM (as SystemExit) or Ctrl-C: the journals are left ready to commit
-            with lock:
-                stopping.set()
-                for child in children:
-                    child.terminate()
-            pool.shutdown(wait=True, cancel_futures=True)
-            for row in todo:
-                path = study_journal(row, task)
-                stale = fail_stale_trials(path)
-                pack(path)
-                if stale:
-                    print(f"{study_name(row, task)}: stopped, {stale} running trial(s) marked failed", flush=True)
-            raise
-
-
-@contextlib.contextmanager
-def _stop_on_sigterm() -> Iterator[None]:
-    """SIGTERM raises ``SystemExit`` in the main thread while inside (so that cleanup code runs), as Ctrl-C
-    raises ``KeyboardInterrupt``; outside the main thread it does nothing."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.signal(signal.SIGTERM, lambda number, frame: sys.exit(128 + number))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
+    run_processes(todo, one, jobs or os.cpu_count() or 1, stopped)
 
 
 def choose_tuned(task: str, methods: tuple[str, ...], results: Path) -> dict[str, Any]:

@@ -24,19 +24,25 @@ marked with the study (``apply_best``); given with ``--validate``, it applies wh
 
 The repository keeps each journal gzipped, ``ALGO__TASK.log.gz`` (a tenth of the size); every command
 here unpacks it to the plain journal Optuna works on, and packs the journals it touched when it ends.
+Stopped by Ctrl-C or SIGTERM, it stops its studies' processes and marks the trials they were running
+failed before it packs, so the ``.log.gz`` files can be committed as they are.
 """
 
 import argparse
+import contextlib
 import gzip
 import json
 import math
 import os
+import signal
 import subprocess
 import sys
+import threading
 import time
+from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from pathlib import Path
-from typing import Any
+from typing import IO, Any, TypeVar
 
 import numpy as np
 
@@ -47,6 +53,7 @@ from sb3_contcontrol.zoo.config import THESIS_ALGOS
 STUDIES = Path(__file__).parent / "studies"
 TUNING_SEED = 100
 SHIPPED = "shipped"  # validation's name for the file's entry run as it is
+T = TypeVar("T")
 
 
 def journal(mode: str, algo: str, task: str, folder: str | None = None) -> Path:
@@ -90,11 +97,18 @@ def command(
     ]  # fmt: skip
 
 
+def journal_storage(path: Path) -> Any:
+    """Optuna's storage on the journal file at ``path`` (the one way the benchmarks open a journal)."""
+    import optuna
+
+    return optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+
+
 def open_study(path: Path, mode: str, algo: str, task: str) -> Any:
     """The study ``MODE__ALGO__TASK`` in the journal at ``path``, created when it is not there yet."""
     import optuna
 
-    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    storage = journal_storage(path)
     return optuna.create_study(
         storage=storage, study_name=f"{mode}__{algo}__{task}", direction="maximize", load_if_exists=True
     )
@@ -108,7 +122,7 @@ def fail_stale_trials(path: Path) -> int:
 
     if not path.exists():
         return 0
-    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    storage = journal_storage(path)
     stale = 0
     for summary in optuna.get_all_study_summaries(storage):
         study = optuna.load_study(study_name=summary.study_name, storage=storage)
@@ -176,19 +190,77 @@ def prepare(mode: str, algo: str, task: str, trials: int, folder: str | None = N
     return path
 
 
+Start = Callable[[list[str], IO[str]], "int | None"]
+
+
 def run_study(
     algo: str, task: str, mode: str, trials: int, steps: int, logs: Path, folder: str | None = None,
-    pruner: str = "median",
+    pruner: str = "median", start: Start | None = None,
 ) -> str:  # fmt: skip
+    """One study brought to ``trials`` trials in one zoo process; ``start`` runs that process
+    (:func:`run_processes` gives one that a stop can reach; by default a plain subprocess)."""
     path = prepare(mode, algo, task, trials, folder)
     study = open_study(path, mode, algo, task)
     study.set_user_attr("pruner", pruner)  # for apply_best's mark, which gives the command again
-    start = time.perf_counter()
-    log = path.with_suffix(".out")
-    with log.open("a") as stream:
+    began = time.perf_counter()
+    with path.with_suffix(".out").open("a") as log:
         zoo = command(algo, task, mode, trials, steps, logs, folder, pruner)
-        result = subprocess.run(zoo, stdout=stream, stderr=stream)
-    return f"{mode} {algo} {task}: exit {result.returncode}, {time.perf_counter() - start:.0f} s"
+        returncode = (start or _plain_start)(zoo, log)
+    if returncode is None:
+        return f"{mode} {algo} {task}: not started (stopping)"
+    return f"{mode} {algo} {task}: exit {returncode}, {time.perf_counter() - began:.0f} s"
+
+
+def _plain_start(command: list[str], log: IO[str]) -> int:
+    return subprocess.run(command, stdout=log, stderr=log).returncode
+
+
+def run_processes(items: list[T], one: Callable[[T, Start], str], jobs: int, stopped: Callable[[T], None]) -> None:
+    """``one(item, start)`` for every item, ``jobs`` at once in threads, printing what each returns; ``start(command,
+    log)`` runs a study's process, its output to ``log``, and returns its exit code (None when a stop came first).
+
+    Stopped by SIGTERM or Ctrl-C, it terminates the processes, waits for the threads, calls ``stopped(item)`` for
+    every item (mark the trials a process was running failed, pack the journal) and raises the stop again, so a
+    study's journal is ready to commit as it is and goes on from there when the command is run again."""
+    lock = threading.Lock()
+    children: list[subprocess.Popen] = []
+    stopping = False  # read and set under the lock
+
+    def start(command: list[str], log: IO[str]) -> int | None:
+        with lock:
+            if stopping:
+                return None
+            child = subprocess.Popen(command, stdout=log, stderr=log)
+            children.append(child)
+        return child.wait()
+
+    with stop_on_sigterm(), ThreadPoolExecutor(max_workers=jobs) as pool:
+        try:
+            for line in pool.map(lambda item: one(item, start), items):
+                print(line, flush=True)
+        except BaseException:  # SIGTERM (as SystemExit) or Ctrl-C
+            with lock:
+                stopping = True
+                for child in children:
+                    child.terminate()
+            pool.shutdown(wait=True, cancel_futures=True)
+            for item in items:
+                stopped(item)
+            raise
+
+
+@contextlib.contextmanager
+def stop_on_sigterm() -> Iterator[None]:
+    """SIGTERM raises ``SystemExit`` in the main thread while inside (so that cleanup code runs), as Ctrl-C
+    raises ``KeyboardInterrupt``; outside the main thread it does nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, lambda number, frame: sys.exit(128 + number))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def summary(folder: Path = STUDIES) -> str:
@@ -203,7 +275,7 @@ def summary(folder: Path = STUDIES) -> str:
     for copy in sorted(folder.glob("*/*.log.gz")):
         unpack(copy.with_suffix(""))
     for path in sorted(folder.glob("*/*.log")):
-        storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+        storage = journal_storage(path)
         for study in optuna.get_all_study_summaries(storage):
             loaded = optuna.load_study(study_name=study.study_name, storage=storage)
             name = study.study_name
@@ -252,7 +324,7 @@ def apply_best(mode: str, algo: str, task: str, file: Path | None = None, folder
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     path = journal(mode, algo, task, folder)
-    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    storage = journal_storage(path)
     study = optuna.load_study(study_name=f"{mode}__{algo}__{task}", storage=storage)
     best = study.best_trial
     validation = study.user_attrs.get("validation")
@@ -377,7 +449,7 @@ def validate(
     method = next(name for name, zoo_name in THESIS_METHODS.items() if zoo_name == algo)
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     path = journal(mode, algo, task, folder)
-    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
+    storage = journal_storage(path)
     study = optuna.load_study(study_name=f"{mode}__{algo}__{task}", storage=storage)
     complete = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
     candidates = sorted(complete, key=lambda t: t.value, reverse=True)[:top]
@@ -509,15 +581,19 @@ def _run(args: argparse.Namespace) -> None:
         return
     if not args.summary:
         studies = [(algo, task) for task in args.tasks for algo in args.algos]
-        with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-            runs = [
-                pool.submit(
-                    run_study, algo, task, args.mode, args.trials, args.steps, args.logs, args.folder, args.pruner
-                )
-                for algo, task in studies
-            ]
-            for run in runs:
-                print(run.result(), flush=True)
+
+        def one(study: tuple[str, str], start: Start) -> str:
+            algo, task = study
+            return run_study(
+                algo, task, args.mode, args.trials, args.steps, args.logs, args.folder, args.pruner, start=start
+            )
+
+        def stopped(study: tuple[str, str]) -> None:
+            stale = fail_stale_trials(journal(args.mode, *study, args.folder))
+            if stale:
+                print(f"{args.mode} {study[0]} {study[1]}: stopped, {stale} running trial(s) marked failed", flush=True)
+
+        run_processes(studies, one, args.jobs, stopped)  # main() packs the journals, stopped or not
     print(summary())
 
 

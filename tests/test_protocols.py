@@ -314,7 +314,8 @@ Path(ready).write_text(str(os.getpid()))
 time.sleep(300)
 """
 
-_DRIVER = """
+_DRIVERS = {
+    "protocols": """
 import sys
 from pathlib import Path
 from benchmarks import protocols
@@ -325,18 +326,32 @@ protocols.study_command = lambda row, task, logs: [
     sys.executable, study, str(protocols.study_journal(row, task)), protocols.study_name(row, task), ready
 ]
 protocols.run_studies("ThesisTracking-v0", ("CAI",), 1, Path("logs"))
-"""
+""",
+    "tune": """
+import sys
+from pathlib import Path
+from benchmarks import tune
+studies, study, ready = sys.argv[1:]
+tune.STUDIES = Path(studies)
+tune.command = lambda algo, task, mode, trials, steps, logs, folder, pruner: [
+    sys.executable, study, str(tune.journal(mode, algo, task, folder)), f"{mode}__{algo}__{task}", ready
+]
+tune.main(["--algos", "cai", "--tasks", "ThesisTracking-v0", "--trials", "2", "--jobs", "1"])
+""",
+}
 
 
-def test_a_study_stopped_by_sigterm_leaves_its_journal_packed_with_its_running_trial_failed(tmp_path):
-    """SIGTERM to the protocol while a study runs a trial: the study's process is stopped, the trial it was
-    running is marked failed, and the journal's gzipped copy holds that, ready to commit."""
+@pytest.mark.parametrize("command", sorted(_DRIVERS))
+def test_a_study_stopped_by_sigterm_leaves_its_journal_packed_with_its_running_trial_failed(tmp_path, command):
+    """SIGTERM to the protocol, or to ``benchmarks.tune``, while a study runs a trial: the study's process is
+    stopped, the trial it was running is marked failed, and the journal's gzipped copy holds that, ready to
+    commit."""
     import optuna
 
-    from benchmarks.tune import unpack
+    from benchmarks.tune import journal_storage, unpack
 
     (tmp_path / "study.py").write_text(_HANGING_STUDY)
-    (tmp_path / "driver.py").write_text(_DRIVER)
+    (tmp_path / "driver.py").write_text(_DRIVERS[command])
     ready = tmp_path / "ready"
     root = str(Path(protocols.__file__).parents[1])
     env = {**os.environ, "PYTHONPATH": root}
@@ -349,18 +364,17 @@ def test_a_study_stopped_by_sigterm_leaves_its_journal_packed_with_its_running_t
         time.sleep(0.2)
     assert ready.exists(), "the study never started its trial"
     study_pid = int(ready.read_text())
-    driver.send_signal(signal.SIGTERM)  # to the protocol alone, not to its study
+    driver.send_signal(signal.SIGTERM)  # to the driver alone, not to its study
     assert driver.wait(timeout=60) == 128 + signal.SIGTERM
     with pytest.raises(ProcessLookupError):  # the study's process went with it
         for _ in range(50):
             os.kill(study_pid, 0)
             time.sleep(0.1)
-    path = tmp_path / "studies" / protocols.study_journal(("CAI", "gaussian", "thesis"), TASK).name
+    (path,) = (tmp_path / "studies").glob("*/*.log") if command == "tune" else (tmp_path / "studies").glob("*.log")
     path.unlink()  # only the packed copy is what a commit keeps
     unpack(path)
-    storage = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(path)))
-    (summary,) = optuna.get_all_study_summaries(storage)
-    trials = optuna.load_study(study_name=summary.study_name, storage=storage).trials
+    (summary,) = optuna.get_all_study_summaries(journal_storage(path))
+    trials = optuna.load_study(study_name=summary.study_name, storage=journal_storage(path)).trials
     assert [trial.state.name for trial in trials] == ["FAIL"]
 
 
