@@ -411,14 +411,15 @@ def _probe(runs: list[dict[str, Any]]) -> str:
 
 
 def _seconds(runs: list[dict[str, Any]], episodes: int) -> float | None:
-    """The median wall seconds of a run like these with ``episodes`` evaluation episodes in all: its training
+    """The mean wall seconds of a run like these with ``episodes`` evaluation episodes in all: its training
     seconds and, per episode, what these runs' evaluations took (``seconds - train_seconds`` over their
-    episodes)."""
+    episodes). The mean, not the median: what is estimated is a sum of runs, and a study's trials are
+    heavy-tailed (one DDPG trial with a large minibatch costs as much as ten others)."""
     timed = [run for run in runs if run.get("train_seconds") and run.get("seconds")]
     if not timed:
         return None
     per_episode = [(run["seconds"] - run["train_seconds"]) / _episodes(run) for run in timed if run["curve"]]
-    return float(np.median([run["train_seconds"] for run in timed]) + episodes * np.median(per_episode or [0.0]))
+    return float(np.mean([run["train_seconds"] for run in timed]) + episodes * np.mean(per_episode or [0.0]))
 
 
 def _median_probe(runs: list[dict[str, Any]]) -> float | None:
@@ -434,19 +435,24 @@ def _seconds_to_go(
     suite: list[dict],
     episodes: int,
     suite_scale: float = 1.0,
+    elsewhere: list[dict] | None = None,
 ) -> float:
     """The estimated seconds of row ``lab``'s runs not yet recorded in one task and stage (``count`` planned,
     ``done`` the stage's recorded runs of the task), from the first of these with a finished run: the row's
-    runs of the stage; its runs of the other stage (``protocol_runs``, the task's); the ``suite``'s of the
-    row, times ``suite_scale`` (how much slower the protocol's machine is than the suite's); the stage's of
-    any row; the task's."""
+    runs of the stage; its runs of the other stage (``protocol_runs``, the task's; only the one marked
+    ``chosen`` when there is one, the trial whose settings the evaluation trains); its runs of the stage on
+    the other tasks (``elsewhere``: a study's trials, which train each thesis task's same 100,000 steps); the
+    ``suite``'s of the row, times ``suite_scale`` (how much slower the protocol's machine is than the
+    suite's); the stage's of any row; the task's."""
     mine = [run for run in done if run["label"] == lab]
     left = count - len(mine)
     if left <= 0:
         return 0.0
+    theirs = [run for run in protocol_runs if run["label"] == lab]
     candidates = (
         mine,
-        [run for run in protocol_runs if run["label"] == lab],
+        [run for run in theirs if run.get("chosen")] or theirs,
+        [run for run in elsewhere or [] if run["label"] == lab],
         [run for run in suite if run["label"] == lab],
         done,
         protocol_runs,
@@ -454,22 +460,26 @@ def _seconds_to_go(
     index, like = next(
         ((index, runs) for index, runs in enumerate(candidates) if any(not run["failed"] for run in runs)), (0, [])
     )
-    scale = suite_scale if index == 2 else 1.0
+    scale = suite_scale if index == 3 else 1.0
     return left * scale * (_seconds([run for run in like if not run["failed"]], episodes) or 0.0)
 
 
 def _trial_records(tasks: tuple[str, ...], methods: tuple[str, ...]) -> list[dict[str, Any]]:
-    """The tuned protocol's counted trials as the cost table reads runs: task, label, wall seconds."""
+    """The tuned protocol's counted trials as the cost table reads runs: task, label, wall seconds, and
+    ``chosen`` on the trial the choice takes (so far), the best finished one (ties: the first)."""
     records = []
     for task in tasks:
         for row in rows(methods):
             study = _load_study(row, task)
-            for trial in counted_trials(study) if study is not None else []:
+            trials = counted_trials(study) if study is not None else []
+            finished = [trial for trial in trials if trial.state.name == "COMPLETE"]
+            best = max(finished, key=lambda trial: (trial.value, -trial.number)) if finished else None
+            for trial in trials:
                 seconds = trial.duration.total_seconds() if trial.duration is not None else None
                 failed = None if trial.state.name == "COMPLETE" else "pruned (diverged)"
                 records.append(
                     {"task": task, "label": label(*row), "seconds": seconds, "train_seconds": seconds,
-                     "failed": failed, "curve": []}
+                     "failed": failed, "curve": [], "chosen": trial is best}
                 )  # fmt: skip
     return records
 
@@ -479,10 +489,10 @@ def cost_table(
 ) -> list[str]:
     """The protocol's cost: per task and stage, the runs (a study's: trials) planned and recorded, the
     core-hours the recorded ones took (their wall seconds, one a core) and an estimate of the rest. A run not
-    yet recorded is estimated, with the evaluation episodes its stage scores, from the first of these that has
-    a finished run: the recorded runs of its row, task and stage; of its row and task in the other stage; the
-    ``reference`` folder's runs of its row and task (a suite's); the task's recorded runs of the stage;
-    the task's recorded runs."""
+    yet recorded is estimated, with the evaluation episodes its stage scores, from the mean of the first of
+    these that has a finished run: the recorded runs of its row, task and stage; of its row and task in the
+    other stage; a study's: its row's trials on the other tasks; the ``reference`` folder's runs of its row
+    and task (a suite's); the task's recorded runs of the stage; the task's recorded runs."""
     if protocol == "tuned":
         first, per_row = "study", TUNED_TRIALS
         recorded = {first: _trial_records(tasks, methods), "evaluation": load_runs(results)}
@@ -508,8 +518,9 @@ def cost_table(
             spent = sum(run["seconds"] for run in done if run.get("seconds"))
             protocol_runs = [run for runs in recorded.values() for run in runs if run["task"] == task]
             task_suite = [run for run in suite if run["task"] == task]
+            elsewhere = [run for run in recorded[stage] if run["task"] != task] if stage == "study" else None
             to_go = sum(
-                _seconds_to_go(lab, count, done, protocol_runs, task_suite, episodes, suite_scale)
+                _seconds_to_go(lab, count, done, protocol_runs, task_suite, episodes, suite_scale, elsewhere)
                 for lab, count in planned.items()
             )
             totals[0] += spent

@@ -184,6 +184,26 @@ def test_a_row_estimated_from_the_reference_suite_is_scaled_by_the_machines_spee
     assert "(0.100 / 0.050 = 2.00)" in lines[-1]
 
 
+def test_a_studys_trials_are_estimated_from_its_rows_mean_and_its_evaluation_from_the_chosen_trial(
+    monkeypatch, tmp_path
+):
+    """DDPG's study has 3 trials on tracking, of 100, 100 and 1,000 s: the 5 to go there and the 8 of the
+    obstacle's study, which has none, are estimated at their mean, 400 s (a median, 100 s, would put a sum of
+    heavy-tailed trials far too low); its evaluation runs at the chosen trial's 1,000 s."""
+    trial = {"label": "DDPG", "failed": None, "curve": []}
+    records = [
+        {**trial, "task": TASK, "seconds": s, "train_seconds": s, "chosen": s == 1000.0} for s in (100.0, 100.0, 1000.0)
+    ]
+    monkeypatch.setattr(protocols, "_trial_records", lambda tasks, methods: records)
+    tasks = (TASK, "ThesisTrackingObstacle-v0")
+    lines = protocols.cost_table("tuned", tasks, ("DDPG",), tmp_path, tmp_path / "no-suite")
+    study, evaluation, obstacle = (line.split(" | ") for line in lines[2:5])
+    assert study[1:4] == ["study", "8", "3"] and study[-1] == f"{5 * 400 / 3600:.1f} |"
+    assert obstacle[1:4] == ["study", "8", "0"] and obstacle[-1] == f"{8 * 400 / 3600:.1f} |"
+    # the evaluation trains the chosen trial's settings: 10 seeds at its 1,000 s
+    assert evaluation[1:4] == ["evaluation", "10", "0"] and evaluation[-1] == f"{10 * 1000 / 3600:.1f} |"
+
+
 # ---- the equal-budget protocol -------------------------------------------------------------
 
 
