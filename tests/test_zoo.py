@@ -464,6 +464,47 @@ def test_a_study_continued_in_a_new_run_draws_new_points(in_tmp):
     assert continued_seed(100, 1) != 100 and continued_seed(100, 1) != continued_seed(100, 2)
 
 
+def test_max_batch_size_caps_the_minibatch_a_study_draws(in_tmp):
+    """rl-zoo3's TD3 space draws minibatches up to 2^11; with --max-batch-size 300 the study's distribution of
+    batch_size_pow stops at 8 (256, the power of two below), in the journal as in every trial."""
+    storage = in_tmp / "study.log"
+    baselines = HYPERPARAMS / "baselines" / "td3.yml"
+    zoo("train", "--algo", "td3", "--env", "ThesisTracking-v0", "--conf-file", baselines, "-optimize",
+        "--max-batch-size", 300, "--n-trials", 3, "--sampler", "random", "-n", 100, "--n-evaluations", 1,
+        "--eval-episodes", 1, "--seed", 100, "--storage", storage, "--study-name", "capped",
+        "--no-optim-plots")  # fmt: skip
+    study = optuna.load_study(
+        study_name="capped",
+        storage=optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(str(storage))),
+    )
+    assert len(study.trials) == 3
+    for trial in study.trials:
+        assert trial.distributions["batch_size_pow"].high == 8 and 2 <= trial.params["batch_size_pow"] <= 8
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--algo", "td3", "--max-batch-size", "many"], "--max-batch-size many: expected a whole number"),
+        (["--algo", "td3", "--max-batch-size", "0"], "--max-batch-size 0: expected a whole number"),
+        (["--algo", "td3", "--max-batch-size", "2"], "--max-batch-size 2: the sampler's smallest minibatch is 4"),
+        (["--algo", "cai", "--mode", "replay", "--max-batch-size", "16"], "smallest minibatch is 32"),
+        (["--algo", "cai", "--max-batch-size", "256"], "the sampler of --algo cai draws no minibatch"),
+    ],
+)
+def test_a_bad_max_batch_size_stops_before_the_study(in_tmp, capsys, argv, message):
+    with pytest.raises(SystemExit):
+        zoo("train", *argv, "--env", "ThesisTracking-v0", "-optimize", "-n", 100)
+    assert message in capsys.readouterr().err
+    assert not (in_tmp / "logs").exists()
+
+
+def test_max_batch_size_needs_optimize(in_tmp, capsys):
+    with pytest.raises(SystemExit):
+        zoo("train", "--algo", "td3", "--env", "ThesisTracking-v0", "--max-batch-size", 256, "-n", 100)
+    assert "--max-batch-size caps what -optimize samples" in capsys.readouterr().err
+
+
 def test_a_study_keeps_the_files_policy_kwargs_that_its_space_does_not_search(in_tmp):
     """ADHDP's space searches the hidden layers and units, not the actor's output: a file's linear output
     stays in every trial and in a model trained from a trial, while the sampled layers replace the file's."""

@@ -17,7 +17,10 @@ Every option of the zoo's scripts works as documented by rl-zoo3. This front add
 - ``-optimize`` on a study that already has trials in ``--storage`` seeds its sampler from ``--seed``
   and the study's trial count, so that a study continued in a new process draws new points (the zoo
   seeds it from ``--seed`` alone, and a study stopped among its random start trials would draw its
-  first points again).
+  first points again);
+- ``-optimize --max-batch-size N`` caps the minibatch the sampler draws (``batch_size_pow``, rl-zoo3's
+  and this package's replay-mode samplers) at N, rounded down to a power of two: on a small machine a
+  trial at minibatch 2,048 can take hours.
 """
 
 import argparse
@@ -55,6 +58,7 @@ def _front_parser() -> argparse.ArgumentParser:
     parser.add_argument("--storage", default=None)
     parser.add_argument("--study-name", default=None)
     parser.add_argument("--device", default="auto")
+    parser.add_argument("--max-batch-size", default=None)
     parser.add_argument("-h", "--help", action="store_true")
     return parser
 
@@ -165,10 +169,59 @@ def _continue_studies() -> None:
     ExperimentManager._create_sampler = create_sampler
 
 
+class _CappedMinibatch:
+    """A trial that draws ``batch_size_pow`` (the samplers' minibatch, 2^k) no higher than ``largest``; every
+    other call goes to ``trial``."""
+
+    def __init__(self, trial: object, largest: int, flag: str) -> None:
+        self._trial, self._largest, self._flag = trial, largest, flag
+        self.capped = False
+
+    def suggest_int(self, name: str, low: int, high: int, *args: object, **kwargs: object) -> int:
+        if name == "batch_size_pow":
+            if low > self._largest:
+                raise ConfigError(f"{self._flag}: the sampler's smallest minibatch is {2**low}")
+            high, self.capped = min(high, self._largest), True
+        return self._trial.suggest_int(name, low, high, *args, **kwargs)  # type: ignore[attr-defined]
+
+    def __getattr__(self, name: str) -> object:
+        return getattr(self._trial, name)
+
+
+def cap_minibatch(algo: str, max_batch_size: str) -> None:
+    """Make ``algo``'s sampler (in rl-zoo3's table) draw minibatches of at most ``max_batch_size`` (rounded down
+    to a power of two), checked first on one draw: a bad value, or a sampler that draws no minibatch (thesis
+    mode's), stops here with an error."""
+    import optuna
+    from rl_zoo3 import hyperparams_opt
+
+    flag = f"--max-batch-size {max_batch_size}"
+    try:
+        largest = int(max_batch_size)
+    except ValueError:
+        largest = 0
+    if largest < 1:
+        raise ConfigError(f"{flag}: expected a whole number of samples, 1 or more")
+    draw = hyperparams_opt.HYPERPARAMS_SAMPLER[algo]
+
+    def capped(trial: object, *args: object) -> dict:
+        return draw(_CappedMinibatch(trial, largest.bit_length() - 1, flag), *args)
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    trial = _CappedMinibatch(optuna.create_study().ask(), largest.bit_length() - 1, flag)
+    draw(trial, 1, 1, {"using_her_replay_buffer": False, "her_kwargs": {}})
+    if not trial.capped:
+        raise ConfigError(
+            f"{flag}: the sampler of --algo {algo} draws no minibatch (thesis mode learns from each step)"
+        )
+    hyperparams_opt.HYPERPARAMS_SAMPLER[algo] = capped
+
+
 def train(argv: list[str]) -> None:
     front, _ = _front_parser().parse_known_args(argv)
-    # The zoo's own options, without this front's --mode (and --trial-id, for the thesis's methods).
-    zoo_argv = _without(argv, ("--mode",))
+    # The zoo's own options, without this front's --mode and --max-batch-size (and --trial-id, for the
+    # thesis's methods).
+    zoo_argv = _without(argv, ("--mode", "--max-batch-size"))
     if front.algo in ALGORITHMS:
         zoo_argv = _without(zoo_argv, ("--trial-id",))
     if not front.help:
@@ -209,6 +262,13 @@ def train(argv: list[str]) -> None:
                 # Build the model once, so a bad file or key stops here, before any training.
                 model, _ = build_model(front.algo, front.env, front.conf_file, hyperparams=front.hyperparams)
                 model.env.close()
+            except ConfigError as error:
+                _fail(str(error))
+        if front.max_batch_size is not None:
+            if not front.optimize_hyperparameters:
+                _fail("--max-batch-size caps what -optimize samples: give it with -optimize")
+            try:
+                cap_minibatch(front.algo, front.max_batch_size)
             except ConfigError as error:
                 _fail(str(error))
     from rl_zoo3.train import train as zoo_train
