@@ -26,7 +26,8 @@ the cart pole), greedy and detour pursuit as named rows.
 for every row (``study_command``: ``TUNED_TRIALS`` trials, no pruning, nothing queued, the task's full
 budget a trial, tuning seed 100 and the zoo's evaluation episodes), journals in
 ``benchmarks/studies/tuned/``; the best trial's values (``RESULTS/chosen.json``) are then evaluated as
-above. Its stages are ``study``, ``choose`` and ``evaluate``. Stopped in its studies by Ctrl-C or SIGTERM,
+above (DDPG's and TD3's minibatch is capped at ``TUNED_MAX_BATCH_SIZE``, SB3's default of 256, for this
+machine's sake). Its stages are ``study``, ``choose`` and ``evaluate``. Stopped in its studies by Ctrl-C or SIGTERM,
 it marks the trials it was running failed and packs the journals, so that ``benchmarks/studies/tuned/*.log.gz``
 can be committed as they are; started again, it goes on from them.
 
@@ -87,6 +88,10 @@ TUNED_TRIALS, TUNED_STARTUP_TRIALS = 8, 5
 # What the tuned rows keep fixed beyond the shipped file: ADHDP's actor output stays the thesis's linear one,
 # the version whose divergence the delayed updates are meant to cure (the claim needs it to be able to diverge).
 TUNED_POLICY_KWARGS = {"ADHDP": {"actor_output": "linear"}, "ADHDP-delayed": {"actor_output": "linear"}}
+# DDPG's and TD3's studies search rl-zoo3's space with the minibatch capped at SB3's default, 256 (the space
+# goes to 2,048): on one core of this machine a 100,000-step trial took 92 minutes at 1,024 and a trial at 2,048
+# does not finish in a sitting (experiments/fair-benchmark.md). The thesis-mode rows draw no minibatch.
+TUNED_MAX_BATCH_SIZE = {"DDPG": 256, "TD3": 256}
 STUDIES = Path(__file__).parent / "studies" / "tuned"
 
 
@@ -187,8 +192,9 @@ def study_journal(row: tuple[str, str | None, str | None], task: str) -> Path:
 
 
 def study_command(row: tuple[str, str | None, str | None], task: str, logs: Path) -> list[str]:
-    """The row's study through rl-zoo3: its search space (the zoo's sampler for DDPG and TD3, this package's
-    for the thesis's methods, with the row's exploration), ``TUNED_TRIALS`` trials with TPE after
+    """The row's study through rl-zoo3: its search space (the zoo's sampler for DDPG and TD3, its minibatch at
+    most ``TUNED_MAX_BATCH_SIZE``; this package's for the thesis's methods, with the row's exploration),
+    ``TUNED_TRIALS`` trials with TPE after
     ``TUNED_STARTUP_TRIALS`` random ones, no pruning and no queued trial, each trial the task's full budget
     scored at its end on ``TUNING_EPISODE_COUNT`` episodes of the zoo's evaluation env. The zoo seeds its
     generators once from tuning seed 100 (its trials are not seeded one by one), so the trials' episodes
@@ -205,6 +211,8 @@ def study_command(row: tuple[str, str | None, str | None], task: str, logs: Path
         "--sampler", "tpe", "--pruner", "none", "--storage", str(study_journal(row, task)),
         "--study-name", study_name(row, task), "--no-optim-plots", "-f", str(logs), "--verbose", "0",
     ]  # fmt: skip
+    if method in TUNED_MAX_BATCH_SIZE:
+        command += ["--max-batch-size", str(TUNED_MAX_BATCH_SIZE[method])]
     params = [f"exploration:{exploration!r}"] if exploration is not None else []
     if method in TUNED_POLICY_KWARGS:  # the sampler keeps the keys it does not search
         params.append(f"policy_kwargs:{policy_kwargs_text(TUNED_POLICY_KWARGS[method])!r}")

@@ -213,7 +213,7 @@ def _flag(command, name):
 
 def test_every_tuned_row_gets_the_same_study_budget():
     """The same trial count, steps, sampler, pruner (none), tuning seed and tuning episodes for every row;
-    the ε-greedy rows search ε's schedule, DDPG and TD3 rl-zoo3's own space."""
+    the ε-greedy rows search ε's schedule, DDPG and TD3 rl-zoo3's own space with its minibatch capped."""
     commands = {
         protocols.label(*row): protocols.study_command(row, TASK, protocols.Path("logs"))
         for row in protocols.rows((*THESIS_METHODS, *protocols.AS_RAN_BASELINES))
@@ -226,6 +226,9 @@ def test_every_tuned_row_gets_the_same_study_budget():
     assert _flag(commands["CAI epsilon_greedy thesis"], "-params") == "exploration:'epsilon_greedy'"
     assert _flag(commands["TD3"], "--algo") == "td3" and "-params" not in commands["TD3"]
     assert _flag(commands["TD3"], "--conf-file").endswith("baselines/td3.yml")
+    # DDPG's and TD3's minibatch capped at SB3's default; the thesis-mode rows have none to cap
+    assert [_flag(commands[name], "--max-batch-size") for name in ("DDPG", "TD3")] == ["256", "256"]
+    assert not any("--max-batch-size" in commands[name] for name in commands if name not in ("DDPG", "TD3"))
 
 
 def test_the_best_trial_becomes_an_entry_that_keeps_the_trials_noise():
