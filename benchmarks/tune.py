@@ -195,24 +195,20 @@ Start = Callable[[list[str], IO[str]], "int | None"]
 
 def run_study(
     algo: str, task: str, mode: str, trials: int, steps: int, logs: Path, folder: str | None = None,
-    pruner: str = "median", start: Start | None = None,
+    pruner: str = "median", *, start: Start,
 ) -> str:  # fmt: skip
-    """One study brought to ``trials`` trials in one zoo process; ``start`` runs that process
-    (:func:`run_processes` gives one that a stop can reach; by default a plain subprocess)."""
+    """One study brought to ``trials`` trials in one zoo process, which ``start`` runs (:func:`run_processes`
+    gives one that a stop can reach)."""
     path = prepare(mode, algo, task, trials, folder)
     study = open_study(path, mode, algo, task)
     study.set_user_attr("pruner", pruner)  # for apply_best's mark, which gives the command again
     began = time.perf_counter()
     with path.with_suffix(".out").open("a") as log:
         zoo = command(algo, task, mode, trials, steps, logs, folder, pruner)
-        returncode = (start or _plain_start)(zoo, log)
+        returncode = start(zoo, log)
     if returncode is None:
         return f"{mode} {algo} {task}: not started (stopping)"
     return f"{mode} {algo} {task}: exit {returncode}, {time.perf_counter() - began:.0f} s"
-
-
-def _plain_start(command: list[str], log: IO[str]) -> int:
-    return subprocess.run(command, stdout=log, stderr=log).returncode
 
 
 def run_processes(items: list[T], one: Callable[[T, Start], str], jobs: int, stopped: Callable[[T], None]) -> None:
